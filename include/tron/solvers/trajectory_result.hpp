@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// What every trajectory solver (iLQR, TRON-iLQR, ADMM) returns: the best trajectory, its true
+// non-smooth objective, status, counts, timings and the per-iteration history.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "tron/core/iteration_record.hpp"
+#include "tron/core/status.hpp"
+#include "tron/ocp/dual_weights.hpp"
+#include "tron/ocp/problem.hpp"
+
+namespace tron::solvers {
+
+/// Where the solve time went (seconds).
+struct TimeBreakdown {
+  double derivatives_s = 0.0;    ///< dynamics and cost derivatives
+  double backward_pass_s = 0.0;  ///< Riccati-like backward passes
+  double line_search_s = 0.0;    ///< forward rollouts of the line search
+  double dual_update_s = 0.0;    ///< TRON dual updates / ADMM z and w steps, certificates
+};
+
+/// Result of a trajectory solve. Before solve(): status kNotRun, NaN numbers, empty arrays.
+struct TrajectoryResult {
+  core::Status status = core::Status::kNotRun;
+  std::string message = "solve() has not been called";
+  std::string solver;  ///< "ilqr", "tron", "admm"
+
+  /// True non-smooth objective of (x, u), recomputed by rolling u out from x0.
+  double objective = std::numeric_limits<double>::quiet_NaN();
+  double initial_objective = std::numeric_limits<double>::quiet_NaN();
+  int iterations = 0;        ///< outer iterations (TRON: dual updates)
+  int inner_iterations = 0;  ///< iLQR iterations in total
+  int line_search_steps = 0; ///< trial step sizes evaluated
+  int rejected_steps = 0;    ///< iLQR iterations whose step was rejected
+  double time_s = 0.0;       ///< wall time of solve() alone
+  double setup_time_s = 0.0; ///< wall time of the solver's constructor
+  TimeBreakdown times;
+
+  std::vector<core::IterationRecord> history;  ///< one record per outer iteration, row 0 first
+  ocp::StateTrajectory x;                      ///< n x (T+1)
+  ocp::ControlTrajectory u;                    ///< m x T
+  ocp::DualWeights duals;                      ///< TRON only (final log-weights)
+
+  /// Certified lower bound on the optimum and relative gap (convex linear problems), else NaN.
+  double lower_bound = std::numeric_limits<double>::quiet_NaN();
+  double gap = std::numeric_limits<double>::quiet_NaN();
+  /// Final non-smooth stationarity measure (TRON), else NaN.
+  double stationarity = std::numeric_limits<double>::quiet_NaN();
+  /// Maximum constraint violation (constrained solves), else NaN.
+  double max_violation = std::numeric_limits<double>::quiet_NaN();
+
+  /// True when (x, u) is a valid best iterate (every status but kNotRun).
+  bool usable() const { return core::is_usable(status) && u.size() > 0; }
+  /// One line: solver, status, iterations, initial and final objective, time.
+  std::string brief_report() const;
+  /// Several lines: sizes, objective change, counts, time breakdown, termination.
+  std::string full_report() const;
+};
+
+}  // namespace tron::solvers

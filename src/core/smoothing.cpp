@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// Shifted log-sum-exp for the TRON smoothing kernel; see include/tron/core/smoothing.hpp.
+#include "tron/core/smoothing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "tron/core/assert.hpp"
+
+namespace tron::core {
+namespace {
+
+// Index of the largest z_j = log_theta_j + g_j / eta, and that value.
+Eigen::Index argmax_exponent(const Eigen::Ref<const Eigen::VectorXd>& g,
+                             const Eigen::Ref<const Eigen::VectorXd>& log_theta,
+                             double eta,
+                             double* z_max) {
+  Eigen::Index best = 0;
+  double best_z = log_theta[0] + g[0] / eta;
+  for (Eigen::Index j = 1; j < g.size(); ++j) {
+    const double z = log_theta[j] + g[j] / eta;
+    if (z > best_z) {
+      best_z = z;
+      best = j;
+    }
+  }
+  *z_max = best_z;
+  return best;
+}
+
+// sum_j exp(z_j - z_max) >= 1, so its log is finite and >= 0.
+double shifted_sum(const Eigen::Ref<const Eigen::VectorXd>& g,
+                   const Eigen::Ref<const Eigen::VectorXd>& log_theta,
+                   double eta,
+                   double z_max) {
+  double sum = 0.0;
+  for (Eigen::Index j = 0; j < g.size(); ++j) sum += std::exp(log_theta[j] + g[j] / eta - z_max);
+  return sum;
+}
+
+// eta * (z_max + log sum), written as g_best + eta * (log_theta_best + log sum) so that the
+// large g / eta is never multiplied back by eta (which would round at tiny eta).
+double smoothed_value(const Eigen::Ref<const Eigen::VectorXd>& g,
+                      const Eigen::Ref<const Eigen::VectorXd>& log_theta,
+                      double eta,
+                      Eigen::Index best,
+                      double sum) {
+  return g[best] + eta * (log_theta[best] + std::log(sum));
+}
+
+}  // namespace
+
+double smooth_max(const Eigen::Ref<const Eigen::VectorXd>& g,
+                  const Eigen::Ref<const Eigen::VectorXd>& log_theta,
+                  double eta,
+                  Eigen::Ref<Eigen::VectorXd> lambda) {
+  TRON_ASSERT(g.size() >= 1 && g.size() == log_theta.size() && g.size() == lambda.size());
+  TRON_ASSERT(eta > 0.0);
+  double z_max = 0.0;
+  const Eigen::Index best = argmax_exponent(g, log_theta, eta, &z_max);
+  double sum = 0.0;
+  for (Eigen::Index j = 0; j < g.size(); ++j) {
+    lambda[j] = std::exp(log_theta[j] + g[j] / eta - z_max);
+    sum += lambda[j];
+  }
+  lambda /= sum;
+  return smoothed_value(g, log_theta, eta, best, sum);
+}
+
+double smooth_max_value(const Eigen::Ref<const Eigen::VectorXd>& g,
+                        const Eigen::Ref<const Eigen::VectorXd>& log_theta,
+                        double eta) {
+  TRON_ASSERT(g.size() >= 1 && g.size() == log_theta.size());
+  TRON_ASSERT(eta > 0.0);
+  double z_max = 0.0;
+  const Eigen::Index best = argmax_exponent(g, log_theta, eta, &z_max);
+  return smoothed_value(g, log_theta, eta, best, shifted_sum(g, log_theta, eta, z_max));
+}
+
+void dual_update(const Eigen::Ref<const Eigen::VectorXd>& g,
+                 double eta,
+                 Eigen::Ref<Eigen::VectorXd> log_theta) {
+  TRON_ASSERT(g.size() >= 1 && g.size() == log_theta.size());
+  TRON_ASSERT(eta > 0.0);
+  double z_max = 0.0;
+  argmax_exponent(g, log_theta, eta, &z_max);
+  const double log_sum = std::log(shifted_sum(g, log_theta, eta, z_max));
+  for (Eigen::Index j = 0; j < g.size(); ++j) {
+    const double updated = log_theta[j] + g[j] / eta - z_max - log_sum;
+    log_theta[j] = std::max(updated, kMinLogWeight);
+  }
+}
+
+Eigen::VectorXd log_weights(const Eigen::Ref<const Eigen::VectorXd>& theta) {
+  if (theta.size() == 0) throw std::invalid_argument("dual weights: empty weight vector");
+  double total = 0.0;
+  for (Eigen::Index j = 0; j < theta.size(); ++j) {
+    if (!std::isfinite(theta[j]) || theta[j] <= 0.0) {
+      throw std::invalid_argument("dual weights: theta[" + std::to_string(j) + "] = " +
+                                  std::to_string(theta[j]) + ": must be finite and > 0");
+    }
+    total += theta[j];
+  }
+  Eigen::VectorXd result(theta.size());
+  for (Eigen::Index j = 0; j < theta.size(); ++j) result[j] = std::log(theta[j] / total);
+  return result;
+}
+
+Eigen::VectorXd weights(const Eigen::Ref<const Eigen::VectorXd>& log_theta) {
+  const double shift = log_theta.maxCoeff();
+  Eigen::VectorXd theta = (log_theta.array() - shift).exp().matrix();
+  theta /= theta.sum();
+  return theta;
+}
+
+void add_smoothed_gradient(const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                           const Eigen::Ref<const Eigen::MatrixXd>& G,
+                           Eigen::Ref<Eigen::VectorXd> gradient) {
+  TRON_ASSERT(G.cols() == lambda.size() && G.rows() == gradient.size());
+  gradient.noalias() += G * lambda;
+}
+
+void add_smoothing_curvature(const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                             const Eigen::Ref<const Eigen::MatrixXd>& G,
+                             double eta,
+                             Eigen::Ref<Eigen::MatrixXd> hessian,
+                             Eigen::Ref<Eigen::MatrixXd> scratch) {
+  TRON_ASSERT(G.cols() == lambda.size() && scratch.rows() == G.rows() &&
+              scratch.cols() == G.cols());
+  TRON_ASSERT(hessian.rows() == G.rows() && hessian.cols() == G.rows());
+  // scratch_j = G_j - gbar: centring first keeps the sum positive semi-definite.
+  for (Eigen::Index j = 0; j < G.cols(); ++j) scratch.col(j) = G.col(j);
+  for (Eigen::Index i = 0; i < G.rows(); ++i) {
+    const double mean = G.row(i).dot(lambda);
+    for (Eigen::Index j = 0; j < G.cols(); ++j) scratch(i, j) -= mean;
+  }
+  // Rank-one updates rather than a matrix product: small, and never allocates.
+  for (Eigen::Index j = 0; j < G.cols(); ++j) {
+    const double weight = lambda[j] / eta;
+    if (weight == 0.0) continue;
+    hessian.noalias() += weight * scratch.col(j) * scratch.col(j).transpose();
+  }
+}
+
+}  // namespace tron::core
