@@ -20,7 +20,18 @@ struct TimeBreakdown {
   double derivatives_s = 0.0;    ///< dynamics and cost derivatives
   double backward_pass_s = 0.0;  ///< Riccati-like backward passes
   double line_search_s = 0.0;    ///< forward rollouts of the line search
-  double dual_update_s = 0.0;    ///< TRON dual updates / ADMM z and w steps, certificates
+  double dual_update_s = 0.0;    ///< TRON dual updates (and stationarity) / ADMM z and w steps
+  double certificate_s = 0.0;    ///< TRON: lower bounds by the Riccati pass (convex linear)
+};
+
+/// Sizes of the problem a result belongs to (for reports).
+struct ProblemSize {
+  int horizon = 0;
+  int state_dim = 0;
+  int control_dim = 0;
+  int stage_max_terms = 0;     ///< max-terms per stage
+  int terminal_max_terms = 0;  ///< max-terms of the terminal cost
+  int pieces = 0;              ///< pieces over every term and step
 };
 
 /// Result of a trajectory solve. Before solve(): status kNotRun, NaN numbers, empty arrays.
@@ -48,8 +59,19 @@ struct TrajectoryResult {
   /// Certified lower bound on the optimum and relative gap (convex linear problems), else NaN.
   double lower_bound = std::numeric_limits<double>::quiet_NaN();
   double gap = std::numeric_limits<double>::quiet_NaN();
-  /// Final non-smooth stationarity measure (TRON), else NaN.
+  /// Final stationarity measure, else NaN. iLQR: inf-norm of the gradient of the minimised
+  /// objective in u. TRON: max(inf-norm of the gradient in u of f + sum lambda-weighted pieces
+  /// (through the dynamics), complementarity), the paper's theorem made a number.
   double stationarity = std::numeric_limits<double>::quiet_NaN();
+  /// TRON: sum over terms of sum_j lambda_j (max_k g_k - g_j) >= 0 at the final iterate
+  /// (0 when the duals only weight active pieces), else NaN.
+  double complementarity = std::numeric_limits<double>::quiet_NaN();
+  /// Why no certificate was computed or why it is trivial (empty when certified or when not
+  /// applicable).
+  std::string certificate_note;
+  ProblemSize problem_size;
+  /// The eta of the last outer iteration (TRON), else NaN.
+  double final_eta = std::numeric_limits<double>::quiet_NaN();
   /// Maximum constraint violation (constrained solves), else NaN.
   double max_violation = std::numeric_limits<double>::quiet_NaN();
 

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// TRON's smoothed objective (paper eq. 16) as a StageObjective:
+//   s_t(x, u) = f_t(x, u) + sum_i eta log sum_j theta_tij exp(g_tij(x, u) / eta),
+// with gradient grad f + sum_i sum_j lambda_ij grad g_ij and the exact Hessian
+// hess f + sum_ij lambda_ij hess g_ij + (1/eta) sum_ij lambda_ij (grad g_ij - gbar_i)(...)^T,
+// lambda_i = softmax(log theta_i + g_i / eta) (core/smoothing.hpp).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "tron/ocp/dual_weights.hpp"
+#include "tron/ocp/problem.hpp"
+#include "tron/solvers/stage_objective.hpp"
+
+namespace tron::solvers {
+
+/// The smoothed objective L_eta(., theta) of a problem for given duals. The problem and the
+/// duals are referenced (not owned) and must outlive this object; the duals may change between
+/// calls (TRON updates them in place). Allocates only in its constructor.
+class SmoothedObjective final : public StageObjective {
+ public:
+  /// `duals` must be sized for `problem`; eta > 0.
+  SmoothedObjective(const ocp::Problem& problem, const ocp::DualWeights& duals, double eta);
+
+  void set_eta(double eta);
+  double eta() const { return eta_; }
+  void set_duals(const ocp::DualWeights& duals);
+
+  double value(int t,
+               const Eigen::Ref<const Eigen::VectorXd>& x,
+               const Eigen::Ref<const Eigen::VectorXd>& u) override;
+
+  double derivatives(int t,
+                     const Eigen::Ref<const Eigen::VectorXd>& x,
+                     const Eigen::Ref<const Eigen::VectorXd>& u,
+                     Eigen::Ref<Eigen::VectorXd> lx,
+                     Eigen::Ref<Eigen::VectorXd> lu,
+                     Eigen::Ref<Eigen::MatrixXd> lxx,
+                     Eigen::Ref<Eigen::MatrixXd> lux,
+                     Eigen::Ref<Eigen::MatrixXd> luu) override;
+
+ private:
+  const ocp::Problem* problem_;
+  const ocp::DualWeights* duals_;
+  double eta_;
+  int n_, m_;
+  Eigen::VectorXd g_, lambda_;  // K_max
+  Eigen::MatrixXd gx_, gu_;     // n x K_max, m x K_max
+  Eigen::MatrixXd G_;           // (n+m) x K_max, stacked piece gradients
+  Eigen::MatrixXd scratch_;     // (n+m) x K_max
+  Eigen::MatrixXd H_;           // (n+m) x (n+m), smoothing curvature
+};
+
+}  // namespace tron::solvers

@@ -1,0 +1,469 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// The iLQR iteration (private): derivatives + adjoint gradient, Gauss-Newton backward pass with
+// Levenberg-Marquardt regularisation, Armijo backtracking forward pass. Templated on the state
+// and control sizes (Eigen::Dynamic or fixed), with every buffer sized in the constructor.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include "tron/core/iteration_log.hpp"
+#include "tron/core/iteration_record.hpp"
+#include "tron/core/status.hpp"
+#include "tron/ocp/problem.hpp"
+#include "tron/solvers/active_piece_objective.hpp"
+#include "tron/solvers/ilqr.hpp"
+#include "tron/solvers/stage_objective.hpp"
+
+namespace tron::solvers {
+
+using Clock = std::chrono::steady_clock;
+
+inline double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// Per-iteration recording of solve() (minimize() passes none).
+struct IlqrRecorder {
+  ActivePieceObjective* true_objective = nullptr;  ///< null: the minimised one is the true one
+  core::IterationLog* log = nullptr;
+  const core::IterationCallback* callback = nullptr;
+  std::vector<core::IterationRecord>* history = nullptr;
+  Clock::time_point start;
+};
+
+/// What one run reports.
+struct IlqrRun {
+  int iterations = 0;
+  double gradient_norm = std::numeric_limits<double>::quiet_NaN();
+  double objective = std::numeric_limits<double>::quiet_NaN();
+  double true_objective = std::numeric_limits<double>::quiet_NaN();  ///< when recorded
+  core::Status status = core::Status::kNotRun;
+  char reason[200] = {0};
+};
+
+/// Size-erased interface of the workspace.
+class IlqrWorkspace {
+ public:
+  virtual ~IlqrWorkspace() = default;
+  virtual IlqrRun run(StageObjective& objective,
+                      ocp::ControlTrajectory& u,
+                      ocp::StateTrajectory& x,
+                      double gradient_tolerance,
+                      int max_iterations,
+                      double time_limit_s,
+                      IlqrRecorder* recorder) = 0;
+
+  IlqrCounters counters;
+  double mu = 0.0;
+  double setup_time_s = 0.0;
+  double last_objective = std::numeric_limits<double>::quiet_NaN();
+  std::unique_ptr<ActivePieceObjective> true_objective;  // for history rows
+};
+
+template <int Nx, int Nu>
+class IlqrWorkspaceT final : public IlqrWorkspace {
+ public:
+  using VecX = Eigen::Matrix<double, Nx, 1>;
+  using VecU = Eigen::Matrix<double, Nu, 1>;
+  using MatXX = Eigen::Matrix<double, Nx, Nx>;
+  using MatXU = Eigen::Matrix<double, Nx, Nu>;
+  using MatUX = Eigen::Matrix<double, Nu, Nx>;
+  using MatUU = Eigen::Matrix<double, Nu, Nu>;
+
+  IlqrWorkspaceT(const ocp::Problem& problem, const IlqrOptions& options)
+      : problem_(problem),
+        options_(options),
+        T_(problem.horizon()),
+        n_(problem.state_dim()),
+        m_(problem.control_dim()),
+        fx_(T_, MatXX(n_, n_)),
+        fu_(T_, MatXU(n_, m_)),
+        lx_(T_ + 1, VecX(n_)),
+        lu_(T_, VecU(m_)),
+        lxx_(T_ + 1, MatXX(n_, n_)),
+        lux_(T_, MatUX(m_, n_)),
+        luu_(T_, MatUU(m_, m_)),
+        k_(T_, VecU(m_)),
+        K_(T_, MatUX(m_, n_)),
+        x_trial_(n_, T_ + 1),
+        u_trial_(m_, T_),
+        x_next_(n_),
+        no_u_(0),
+        no_lu_(0),
+        no_lux_(0, n_),
+        no_luu_(0, 0),
+        Vx_(n_),
+        Vxx_(n_, n_),
+        Qx_(n_),
+        Qu_(m_),
+        Qxx_(n_, n_),
+        Qux_(m_, n_),
+        Quu_(m_, m_),
+        Quu_reg_(m_, m_),
+        VxxFx_(n_, n_),
+        VxxFu_(n_, m_),
+        QuuK_(m_, n_),
+        Quu_k_(m_),
+        tmp_xx_(n_, n_),
+        p_(n_),
+        p_next_(n_),
+        grad_u_(m_),
+        dx_(n_),
+        llt_(m_),
+        linear_(problem.dynamics().is_linear()) {
+    for (auto& K : K_) K.setZero();
+    for (auto& k : k_) k.setZero();
+  }
+
+  IlqrRun run(StageObjective& objective,
+              ocp::ControlTrajectory& u,
+              ocp::StateTrajectory& x,
+              double gradient_tolerance,
+              int max_iterations,
+              double time_limit_s,
+              IlqrRecorder* recorder) override {
+    const Clock::time_point start = Clock::now();
+    IlqrRun out;
+    if (x.rows() != n_ || x.cols() != T_ + 1) x.resize(n_, T_ + 1);
+
+    double J = rollout_value(objective, u, x);
+    last_objective = J;
+    out.objective = J;
+    if (!std::isfinite(J) || !x.allFinite()) {
+      out.status = core::Status::kNumericalError;
+      std::snprintf(out.reason, sizeof(out.reason),
+                    "the rollout of the initial controls is not finite");
+      return out;
+    }
+    double gnorm = derivatives(objective, u, x);
+    out.gradient_norm = gnorm;
+    if (!std::isfinite(gnorm)) {
+      out.status = core::Status::kNumericalError;
+      std::snprintf(out.reason, sizeof(out.reason),
+                    "the derivatives at the initial controls are not finite");
+      return out;
+    }
+    if (recorder != nullptr) {
+      if (!record(recorder, 0, J, gnorm, 0, std::numeric_limits<double>::quiet_NaN(), x, u, &out)) {
+        return out;
+      }
+    }
+
+    int it = 0;
+    int ls_this_iteration = 0;
+    while (true) {
+      if (gnorm <= gradient_tolerance) {
+        out.status = core::Status::kConverged;
+        std::snprintf(out.reason, sizeof(out.reason), "gradient inf-norm %.3e <= %.3e", gnorm,
+                      gradient_tolerance);
+        break;
+      }
+      if (it >= max_iterations) {
+        out.status = core::Status::kMaxIterations;
+        std::snprintf(out.reason, sizeof(out.reason),
+                      "%d iterations done; gradient inf-norm %.3e > %.3e", it, gnorm,
+                      gradient_tolerance);
+        break;
+      }
+      if (seconds_since(start) >= time_limit_s) {
+        out.status = core::Status::kTimeLimit;
+        std::snprintf(out.reason, sizeof(out.reason),
+                      "time limit %.3g s reached after %d iterations", time_limit_s, it);
+        break;
+      }
+      // Backward pass, raising mu until Quu + mu I is positive definite.
+      const Clock::time_point backward_start = Clock::now();
+      bool ok = backward(mu);
+      while (!ok) {
+        mu = std::max(options_.regularization_min, mu * options_.regularization_increase);
+        if (mu > options_.regularization_max) break;
+        ok = backward(mu);
+      }
+      counters.times.backward_pass_s += seconds_since(backward_start);
+      ++it;
+      ++counters.iterations;
+      if (!ok) {
+        out.status = core::Status::kLineSearchFailed;
+        std::snprintf(out.reason, sizeof(out.reason),
+                      "Quu + mu I is not positive definite for mu up to %.3g",
+                      options_.regularization_max);
+        mu = options_.regularization_max;
+        break;
+      }
+      const double predicted = -(dV1_ + dV2_);
+      if (predicted <= options_.relative_decrease_tolerance * std::abs(J)) {
+        out.status = core::Status::kConverged;
+        std::snprintf(out.reason, sizeof(out.reason),
+                      "predicted decrease %.3e <= %.1e * |objective|", predicted,
+                      options_.relative_decrease_tolerance);
+        break;
+      }
+      // Forward pass with Armijo backtracking.
+      const Clock::time_point ls_start = Clock::now();
+      double alpha = 1.0;
+      bool accepted = false;
+      bool any_finite = false;
+      double J_trial = J;
+      ls_this_iteration = 0;
+      for (int ls = 0; ls < options_.max_line_search_steps; ++ls, alpha *= options_.backtrack) {
+        ++ls_this_iteration;
+        ++counters.line_search_steps;
+        J_trial = trial_rollout(objective, u, x, alpha);
+        if (!std::isfinite(J_trial) || !x_trial_.allFinite()) continue;
+        any_finite = true;
+        const double expected = -(alpha * dV1_ + alpha * alpha * dV2_);
+        if (J_trial < J && J - J_trial >= options_.armijo * std::max(expected, 0.0)) {
+          accepted = true;
+          break;
+        }
+      }
+      counters.times.line_search_s += seconds_since(ls_start);
+      if (!accepted) {
+        ++counters.rejected_steps;
+        mu = std::max(options_.regularization_min, mu * options_.regularization_increase);
+        if (!any_finite) {
+          out.status = core::Status::kNumericalError;
+          std::snprintf(out.reason, sizeof(out.reason),
+                        "every trial rollout down to step %.3e is not finite; returning the "
+                        "last finite iterate",
+                        alpha / options_.backtrack);
+          break;
+        }
+        if (mu > options_.regularization_max) {
+          out.status = core::Status::kLineSearchFailed;
+          std::snprintf(out.reason, sizeof(out.reason),
+                        "no step decreased the objective (mu = %.3g > regularization_max)", mu);
+          mu = options_.regularization_max;
+          break;
+        }
+        continue;
+      }
+      // Accept.
+      const double step = (u_trial_ - u).cwiseAbs().maxCoeff();
+      const double decrease = J - J_trial;
+      const double J_old = J;
+      u = u_trial_;
+      x = x_trial_;
+      J = J_trial;
+      last_objective = J;
+      out.objective = J;
+      mu *= options_.regularization_decrease;
+      if (mu < options_.regularization_min) mu = 0.0;
+      gnorm = derivatives(objective, u, x);
+      out.gradient_norm = gnorm;
+      if (!std::isfinite(gnorm)) {
+        out.status = core::Status::kNumericalError;
+        std::snprintf(out.reason, sizeof(out.reason),
+                      "the derivatives at iteration %d are not finite", it);
+        break;
+      }
+      if (recorder != nullptr && !record(recorder, it, J, gnorm, ls_this_iteration, step, x, u, &out)) {
+        break;
+      }
+      if (decrease <= options_.relative_decrease_tolerance * std::abs(J_old)) {
+        out.status = core::Status::kConverged;
+        std::snprintf(out.reason, sizeof(out.reason), "relative decrease %.3e <= %.1e",
+                      decrease / std::max(std::abs(J_old), 1e-300),
+                      options_.relative_decrease_tolerance);
+        break;
+      }
+    }
+    out.iterations = it;
+    return out;
+  }
+
+ private:
+  // Rolls u out into x; returns the objective.
+  double rollout_value(StageObjective& objective,
+                       const ocp::ControlTrajectory& u,
+                       ocp::StateTrajectory& x) {
+    const ocp::Dynamics& dynamics = problem_.dynamics();
+    x.col(0) = problem_.x0();
+    double J = 0.0;
+    for (int t = 0; t < T_; ++t) {
+      J += objective.value(t, x.col(t), u.col(t));
+      dynamics.step(t, x.col(t), u.col(t), x.col(t + 1));
+    }
+    return J + objective.value(T_, x.col(T_), no_u_);
+  }
+
+  // Derivatives at (x, u) and the exact gradient dJ/du by the adjoint pass; returns its
+  // inf-norm (NaN when anything is not finite).
+  double derivatives(StageObjective& objective,
+                     const ocp::ControlTrajectory& u,
+                     const ocp::StateTrajectory& x) {
+    const Clock::time_point start = Clock::now();
+    const ocp::Dynamics& dynamics = problem_.dynamics();
+    bool finite = true;
+    for (int t = 0; t < T_; ++t) {
+      if (!linear_ || !linear_cached_) {
+        dynamics.linearize(t, x.col(t), u.col(t), x_next_, fx_[t], fu_[t]);
+      }
+      objective.derivatives(t, x.col(t), u.col(t), lx_[t], lu_[t], lxx_[t], lux_[t], luu_[t]);
+    }
+    objective.derivatives(T_, x.col(T_), no_u_, lx_[T_], no_lu_, lxx_[T_], no_lux_, no_luu_);
+    if (linear_) linear_cached_ = true;
+    // Adjoint: p_T = lx_T, grad_t = lu_t + fu_t' p_{t+1}, p_t = lx_t + fx_t' p_{t+1}.
+    double gnorm = 0.0;
+    p_ = lx_[T_];
+    finite = finite && lxx_[T_].allFinite();
+    for (int t = T_ - 1; t >= 0; --t) {
+      grad_u_ = lu_[t];
+      grad_u_.noalias() += fu_[t].transpose() * p_;
+      finite = finite && grad_u_.allFinite() && lxx_[t].allFinite() && lux_[t].allFinite() &&
+               luu_[t].allFinite();
+      if (finite) gnorm = std::max(gnorm, grad_u_.cwiseAbs().maxCoeff());
+      p_next_ = lx_[t];
+      p_next_.noalias() += fx_[t].transpose() * p_;
+      p_.swap(p_next_);
+    }
+    counters.times.derivatives_s += seconds_since(start);
+    return finite ? gnorm : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  // Riccati-like backward pass with Quu + mu I; false when that is not positive definite.
+  bool backward(double mu_value) {
+    Vx_ = lx_[T_];
+    Vxx_ = lxx_[T_];
+    dV1_ = 0.0;
+    dV2_ = 0.0;
+    for (int t = T_ - 1; t >= 0; --t) {
+      const MatXX& A = fx_[t];
+      const MatXU& B = fu_[t];
+      Qx_ = lx_[t];
+      Qx_.noalias() += A.transpose() * Vx_;
+      Qu_ = lu_[t];
+      Qu_.noalias() += B.transpose() * Vx_;
+      VxxFx_.noalias() = Vxx_ * A;
+      VxxFu_.noalias() = Vxx_ * B;
+      Qxx_ = lxx_[t];
+      Qxx_.noalias() += A.transpose() * VxxFx_;
+      Qux_ = lux_[t];
+      Qux_.noalias() += B.transpose() * VxxFx_;
+      Quu_ = luu_[t];
+      Quu_.noalias() += B.transpose() * VxxFu_;
+      Quu_reg_ = Quu_;
+      Quu_reg_.diagonal().array() += mu_value;
+      llt_.compute(Quu_reg_);
+      if (llt_.info() != Eigen::Success) return false;
+      VecU& k = k_[t];
+      MatUX& K = K_[t];
+      k = llt_.solve(Qu_);
+      k *= -1.0;
+      K = llt_.solve(Qux_);
+      K *= -1.0;
+      Quu_k_.noalias() = Quu_ * k;
+      dV1_ += k.dot(Qu_);
+      dV2_ += 0.5 * k.dot(Quu_k_);
+      Vx_ = Qx_;
+      Vx_.noalias() += K.transpose() * Quu_k_;
+      Vx_.noalias() += K.transpose() * Qu_;
+      Vx_.noalias() += Qux_.transpose() * k;
+      QuuK_.noalias() = Quu_ * K;
+      Vxx_ = Qxx_;
+      Vxx_.noalias() += K.transpose() * QuuK_;
+      Vxx_.noalias() += K.transpose() * Qux_;
+      Vxx_.noalias() += Qux_.transpose() * K;
+      tmp_xx_ = Vxx_.transpose();
+      Vxx_ += tmp_xx_;
+      Vxx_ *= 0.5;
+      if (!std::isfinite(dV1_)) return false;
+    }
+    return true;
+  }
+
+  // u_trial = u + alpha k + K (x_trial - x), rolled out into x_trial; returns the objective.
+  double trial_rollout(StageObjective& objective,
+                       const ocp::ControlTrajectory& u,
+                       const ocp::StateTrajectory& x,
+                       double alpha) {
+    const ocp::Dynamics& dynamics = problem_.dynamics();
+    x_trial_.col(0) = problem_.x0();
+    double J = 0.0;
+    for (int t = 0; t < T_; ++t) {
+      dx_ = x_trial_.col(t) - x.col(t);
+      u_trial_.col(t) = u.col(t) + alpha * k_[t];
+      u_trial_.col(t).noalias() += K_[t] * dx_;
+      J += objective.value(t, x_trial_.col(t), u_trial_.col(t));
+      dynamics.step(t, x_trial_.col(t), u_trial_.col(t), x_trial_.col(t + 1));
+    }
+    return J + objective.value(T_, x_trial_.col(T_), no_u_);
+  }
+
+  // Records row `iteration`; false (with status set) when the callback asks to stop.
+  bool record(IlqrRecorder* recorder,
+              int iteration,
+              double J,
+              double gnorm,
+              int line_search_steps,
+              double step,
+              const ocp::StateTrajectory& x,
+              const ocp::ControlTrajectory& u,
+              IlqrRun* out) {
+    core::IterationRecord r;
+    r.iteration = iteration;
+    r.objective = recorder->true_objective != nullptr ? recorder->true_objective->total(x, u) : J;
+    out->true_objective = r.objective;
+    r.stationarity = gnorm;
+    r.inner_iterations = line_search_steps;
+    r.step_norm = step;
+    r.time_s = seconds_since(recorder->start);
+    if (recorder->history != nullptr && recorder->history->size() < recorder->history->capacity()) {
+      recorder->history->push_back(r);
+    }
+    if (recorder->log != nullptr) recorder->log->row(r);
+    if (recorder->callback != nullptr && *recorder->callback && !(*recorder->callback)(r)) {
+      out->status = core::Status::kUserStop;
+      std::snprintf(out->reason, sizeof(out->reason), "the callback stopped the solve at iteration %d",
+                    iteration);
+      return false;
+    }
+    return true;
+  }
+
+  const ocp::Problem& problem_;
+  IlqrOptions options_;  // a copy: the owning Ilqr may move
+  int T_, n_, m_;
+  std::vector<MatXX> fx_;
+  std::vector<MatXU> fu_;
+  std::vector<VecX> lx_;
+  std::vector<VecU> lu_;
+  std::vector<MatXX> lxx_;
+  std::vector<MatUX> lux_;
+  std::vector<MatUU> luu_;
+  std::vector<VecU> k_;
+  std::vector<MatUX> K_;
+  Eigen::MatrixXd x_trial_, u_trial_;
+  Eigen::VectorXd x_next_;
+  Eigen::VectorXd no_u_, no_lu_;
+  Eigen::MatrixXd no_lux_, no_luu_;
+  VecX Vx_;
+  MatXX Vxx_;
+  VecX Qx_;
+  VecU Qu_;
+  MatXX Qxx_;
+  MatUX Qux_;
+  MatUU Quu_, Quu_reg_;
+  MatXX VxxFx_;
+  MatXU VxxFu_;
+  MatUX QuuK_;
+  VecU Quu_k_;
+  MatXX tmp_xx_;
+  VecX p_, p_next_;
+  VecU grad_u_;
+  VecX dx_;
+  Eigen::LLT<MatUU> llt_;
+  double dV1_ = 0.0, dV2_ = 0.0;
+  bool linear_;
+  bool linear_cached_ = false;
+};
+
+}  // namespace tron::solvers

@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// No heap allocation inside the solvers' iteration loops: malloc, calloc and realloc of this
+// test binary are interposed (glibc) and counted while a warmed-up solve runs. This catches
+// Eigen's allocations too (they go through malloc, not operator new).
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <random>
+#include <vector>
+
+#include "solvers/test_models.hpp"
+#include "tron/solvers/ilqr.hpp"
+#include "tron/solvers/smoothed_objective.hpp"
+#include "tron/solvers/tron_ilqr.hpp"
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define TRON_COUNT_MALLOC 0
+#else
+#define TRON_COUNT_MALLOC 1
+#endif
+
+#if TRON_COUNT_MALLOC
+namespace {
+bool g_counting = false;
+long g_allocations = 0;
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+
+void* malloc(std::size_t size) {
+  if (g_counting) ++g_allocations;
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  if (g_counting) ++g_allocations;
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) {
+  if (g_counting) ++g_allocations;
+  return __libc_realloc(pointer, size);
+}
+}
+#endif
+
+namespace tron::solvers {
+namespace {
+
+// Counts the allocations made by `body`.
+template <class F>
+long allocations_in(F&& body) {
+#if TRON_COUNT_MALLOC
+  g_allocations = 0;
+  g_counting = true;
+  body();
+  g_counting = false;
+  return g_allocations;
+#else
+  body();
+  return 0;
+#endif
+}
+
+TEST(Allocation, CounterSeesEigenAndNew) {
+#if !TRON_COUNT_MALLOC
+  GTEST_SKIP() << "malloc interposition is off under sanitizers";
+#endif
+  const long count = allocations_in([] {
+    Eigen::VectorXd v(100);
+    v.setZero();
+    std::vector<int> w(static_cast<std::size_t>(v.size()), 1);  // operator new
+    EXPECT_EQ(v.sum() + static_cast<double>(w.size()), 100.0);
+  });
+  EXPECT_GE(count, 2);
+}
+
+TEST(Allocation, IlqrSolveAllocatesNothingOnceWarm) {
+  std::mt19937 rng(3);
+  const test::ConvexData d = test::random_convex(rng, 20, 4, 2, 1.0);
+  const ocp::Problem problem = test::make_problem(d);
+  IlqrOptions options;
+  options.max_iterations = 30;
+  Ilqr ilqr(problem, options);
+  TrajectoryResult result;
+  const Eigen::MatrixXd u0 = Eigen::MatrixXd::Constant(2, 20, 0.5);
+  ilqr.solve(u0, result);  // warm-up: sizes the result
+  ASSERT_GT(result.iterations, 1) << result.message;
+  const long count = allocations_in([&] { ilqr.solve(u0, result); });
+  EXPECT_EQ(count, 0);
+  EXPECT_GT(result.iterations, 1);
+}
+
+TEST(Allocation, IlqrMinimizeOnTheSmoothedObjectiveAllocatesNothing) {
+  std::mt19937 rng(4);
+  const test::ConvexData d = test::random_convex(rng, 20, 4, 2, 1.0);
+  const ocp::Problem problem = test::make_problem(d);
+  ocp::DualWeights duals(problem);
+  SmoothedObjective smoothed(problem, duals, 0.1);
+  Ilqr ilqr(problem, smoothed);
+  Eigen::MatrixXd u = Eigen::MatrixXd::Constant(2, 20, 0.5);
+  Eigen::MatrixXd x(4, 21);
+  double gradient = 0.0;
+  core::Status status = core::Status::kNotRun;
+  int iterations = 0;
+  const long count = allocations_in(
+      [&] { iterations = ilqr.minimize(u, x, 1e-10, 50, &gradient, &status); });
+  EXPECT_EQ(count, 0);
+  EXPECT_GT(iterations, 1);
+}
+
+}  // namespace
+}  // namespace tron::solvers
