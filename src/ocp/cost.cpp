@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "tron/core/assert.hpp"
+
 namespace tron::ocp {
 
 void MaxTerm::add_weighted_hessians(int,
@@ -18,6 +20,10 @@ void MaxTerm::add_weighted_hessians(int,
                                     Eigen::Ref<Eigen::MatrixXd>) const {}
 
 bool MaxTerm::is_control_l1(int*, double*) const { return false; }
+
+std::string SmoothCost::validate(int, int, int) const { return {}; }
+
+std::string MaxTerm::validate(int, int, int) const { return {}; }
 
 Cost::Cost(const Cost& other) { *this = other; }
 
@@ -43,6 +49,43 @@ Cost& Cost::add_max_term(std::unique_ptr<MaxTerm> term) {
   }
   max_terms_.push_back(std::move(term));
   return *this;
+}
+
+Cost& Cost::add_max_terms(std::vector<std::unique_ptr<MaxTerm>> terms) {
+  for (auto& term : terms) add_max_term(std::move(term));
+  return *this;
+}
+
+double Cost::value(int t,
+                   const Eigen::Ref<const Eigen::VectorXd>& x,
+                   const Eigen::Ref<const Eigen::VectorXd>& u,
+                   Eigen::Ref<Eigen::VectorXd> pieces) const {
+  double total = smooth_ ? smooth_->value(t, x, u) : 0.0;
+  for (const auto& term : max_terms_) {
+    const int k = term->num_pieces();
+    TRON_ASSERT(pieces.size() >= k && "Cost::value: piece scratch smaller than max_pieces()");
+    Eigen::Ref<Eigen::VectorXd> g = pieces.head(k);
+    term->values(t, x, u, g);
+    total += g.maxCoeff();
+  }
+  return total;
+}
+
+std::string Cost::validate(const std::string& name,
+                           int state_dim,
+                           int control_dim,
+                           int last_step) const {
+  std::string out;
+  if (smooth_) {
+    const std::string why = smooth_->validate(state_dim, control_dim, last_step);
+    if (!why.empty()) out += name + ".smooth: " + why + "\n";
+  }
+  for (std::size_t i = 0; i < max_terms_.size(); ++i) {
+    const std::string why = max_terms_[i]->validate(state_dim, control_dim, last_step);
+    if (!why.empty()) out += name + ".max_term[" + std::to_string(i) + "]: " + why + "\n";
+  }
+  if (!out.empty()) out.pop_back();
+  return out;
 }
 
 int Cost::num_pieces() const {

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace tron::ocp {
@@ -36,6 +37,12 @@ class SmoothCost {
   /// True when f_t is a convex quadratic in (x, u) (its Hessian is constant and PSD), so the
   /// certificate of TRON-iLQR is exact. Default: false.
   virtual bool is_convex_quadratic() const { return false; }
+
+  /// Empty when this cost can be evaluated on x of size `state_dim` and u of size
+  /// `control_dim` (0 for a terminal cost) at every step t = 0..last_step; else a one-line
+  /// reason naming the offending field. Called once by the Problem constructor, never in a loop.
+  /// Default: accepts everything.
+  [[nodiscard]] virtual std::string validate(int state_dim, int control_dim, int last_step) const;
 
   virtual std::unique_ptr<SmoothCost> clone() const = 0;
 };
@@ -80,6 +87,11 @@ class MaxTerm {
   /// pieces (+s, -s): lets ADMM recognise L1 terms. Returns the control index and weight.
   virtual bool is_control_l1(int* control_index, double* weight) const;
 
+  /// As SmoothCost::validate: empty when the pieces accept x of size `state_dim` and u of size
+  /// `control_dim` (0 for a terminal term: a piece depending on u is rejected) at every step
+  /// t = 0..last_step. Default: accepts everything.
+  [[nodiscard]] virtual std::string validate(int state_dim, int control_dim, int last_step) const;
+
   virtual std::unique_ptr<MaxTerm> clone() const = 0;
 };
 
@@ -96,6 +108,23 @@ class Cost {
   Cost& set_smooth(std::unique_ptr<SmoothCost> smooth);
   /// Appends a max-term; throws std::invalid_argument when it has fewer than 2 pieces.
   Cost& add_max_term(std::unique_ptr<MaxTerm> term);
+  /// Appends every term of `terms` (e.g. from ocp::l1_controls()), as add_max_term.
+  Cost& add_max_terms(std::vector<std::unique_ptr<MaxTerm>> terms);
+
+  /// The true non-smooth value f_t(x, u) + sum_i max_j g_ij(x, u). `pieces` is scratch of size
+  /// >= max_pieces() (no allocation here). For the terminal cost pass u of size 0.
+  double value(int t,
+               const Eigen::Ref<const Eigen::VectorXd>& x,
+               const Eigen::Ref<const Eigen::VectorXd>& u,
+               Eigen::Ref<Eigen::VectorXd> pieces) const;
+
+  /// Empty when the smooth part and every max-term accept the sizes (see
+  /// SmoothCost::validate); else one line per problem, each prefixed by `name` and the part
+  /// (`stage_cost.max_term[2]: ...`).
+  [[nodiscard]] std::string validate(const std::string& name,
+                                     int state_dim,
+                                     int control_dim,
+                                     int last_step) const;
 
   const SmoothCost* smooth() const { return smooth_.get(); }
   int num_max_terms() const { return static_cast<int>(max_terms_.size()); }

@@ -29,6 +29,9 @@ class DualWeights {
   /// Number of terms at step t (stage terms for t < T, terminal terms for t = T).
   int num_terms(int t) const { return t < horizon_ ? num_stage_terms() : num_terminal_terms(); }
 
+  /// Number of pieces K of term i at step t.
+  int num_pieces(int t, int i) const;
+
   /// Log-weights of term i at step t (K entries), writable.
   Eigen::Ref<Eigen::VectorXd> log_theta(int t, int i);
   Eigen::Ref<const Eigen::VectorXd> log_theta(int t, int i) const;
