@@ -242,7 +242,7 @@ TEST(ActivePieceObjective, ValueIsTrueObjectiveAndDerivativesAreTheActivePieces)
   const ConvexData d = test::random_convex(rng, 4, 3, 2, 1.0);
   ocp::Problem problem = test::make_problem(d);
   ActivePieceObjective objective(problem);
-  const int n = 3, m = 2;
+  const int n = problem.state_dim(), m = problem.control_dim();
   std::normal_distribution<double> N(0.0, 1.0);
   for (int trial = 0; trial < 10; ++trial) {
     Eigen::VectorXd z(n + m);
