@@ -122,6 +122,7 @@ void Ilqr::solve(const ocp::ControlTrajectory& u0, TrajectoryResult& result) {
     prepare_result(result);
   }
   result.solver = "ilqr";
+  result.problem_size = problem_size(*problem_);
   result.history.clear();
   result.u = u0;
   result.lower_bound = result.gap = result.stationarity = result.max_violation =

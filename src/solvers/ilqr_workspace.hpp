@@ -68,6 +68,9 @@ class IlqrWorkspace {
   std::unique_ptr<ActivePieceObjective> true_objective;  // for history rows
 };
 
+/// Consecutive steps with a relative decrease below tolerance before iLQR stops (kConverged).
+inline constexpr int kStallLimit = 3;
+
 template <int Nx, int Nu>
 class IlqrWorkspaceT final : public IlqrWorkspace {
  public:
@@ -159,6 +162,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
 
     int it = 0;
     int ls_this_iteration = 0;
+    int small_steps = 0;  // consecutive accepted steps with a relative decrease below tolerance
     while (true) {
       if (gnorm <= gradient_tolerance) {
         out.status = core::Status::kConverged;
@@ -199,12 +203,19 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         break;
       }
       const double predicted = -(dV1_ + dV2_);
+      bool polish = false;
       if (predicted <= options_.relative_decrease_tolerance * std::abs(J)) {
-        out.status = core::Status::kConverged;
-        std::snprintf(out.reason, sizeof(out.reason),
-                      "predicted decrease %.3e <= %.1e * |objective|", predicted,
-                      options_.relative_decrease_tolerance);
-        break;
+        // The model predicts a decrease at rounding level while the gradient is still above
+        // tolerance (stiff objectives, e.g. smoothed ones at small eta): take the full
+        // Gauss-Newton step if it does not increase the objective beyond rounding noise.
+        if (small_steps >= kStallLimit) {
+          out.status = core::Status::kConverged;
+          std::snprintf(out.reason, sizeof(out.reason),
+                        "predicted decrease %.3e <= %.1e * |objective|", predicted,
+                        options_.relative_decrease_tolerance);
+          break;
+        }
+        polish = true;
       }
       // Forward pass with Armijo backtracking.
       const Clock::time_point ls_start = Clock::now();
@@ -213,17 +224,31 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       bool any_finite = false;
       double J_trial = J;
       ls_this_iteration = 0;
+      const double noise = 1e3 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(J));
       for (int ls = 0; ls < options_.max_line_search_steps; ++ls, alpha *= options_.backtrack) {
         ++ls_this_iteration;
         ++counters.line_search_steps;
         J_trial = trial_rollout(objective, u, x, alpha);
         if (!std::isfinite(J_trial) || !x_trial_.allFinite()) continue;
         any_finite = true;
+        if (polish) {
+          accepted = J_trial <= J + noise;
+          break;
+        }
         const double expected = -(alpha * dV1_ + alpha * alpha * dV2_);
         if (J_trial < J && J - J_trial >= options_.armijo * std::max(expected, 0.0)) {
           accepted = true;
           break;
         }
+      }
+      if (polish && !accepted && any_finite) {
+        counters.times.line_search_s += seconds_since(ls_start);
+        out.status = core::Status::kConverged;
+        std::snprintf(out.reason, sizeof(out.reason),
+                      "predicted decrease %.3e <= %.1e * |objective| and the full step does not "
+                      "decrease it further",
+                      predicted, options_.relative_decrease_tolerance);
+        break;
       }
       counters.times.line_search_s += seconds_since(ls_start);
       if (!accepted) {
@@ -269,11 +294,17 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         break;
       }
       if (decrease <= options_.relative_decrease_tolerance * std::abs(J_old)) {
-        out.status = core::Status::kConverged;
-        std::snprintf(out.reason, sizeof(out.reason), "relative decrease %.3e <= %.1e",
-                      decrease / std::max(std::abs(J_old), 1e-300),
-                      options_.relative_decrease_tolerance);
-        break;
+        ++small_steps;
+        if (small_steps >= kStallLimit && !polish) {
+          out.status = core::Status::kConverged;
+          std::snprintf(out.reason, sizeof(out.reason),
+                        "relative decrease %.3e <= %.1e in %d consecutive steps",
+                        decrease / std::max(std::abs(J_old), 1e-300),
+                        options_.relative_decrease_tolerance, kStallLimit);
+          break;
+        }
+      } else {
+        small_steps = 0;
       }
     }
     out.iterations = it;

@@ -19,6 +19,18 @@ std::string format(const char* fmt, double value) {
 
 }  // namespace
 
+ProblemSize problem_size(const ocp::Problem& problem) {
+  ProblemSize size;
+  size.horizon = problem.horizon();
+  size.state_dim = problem.state_dim();
+  size.control_dim = problem.control_dim();
+  size.stage_max_terms = problem.stage_cost().num_max_terms();
+  size.terminal_max_terms = problem.terminal_cost().num_max_terms();
+  size.pieces = problem.horizon() * problem.stage_cost().num_pieces() +
+                problem.terminal_cost().num_pieces();
+  return size;
+}
+
 std::string TrajectoryResult::brief_report() const {
   const std::string name = solver.empty() ? "solver" : solver;
   char text[320];

@@ -34,6 +34,9 @@ struct ProblemSize {
   int pieces = 0;              ///< pieces over every term and step
 };
 
+/// Sizes of `problem` for reports.
+ProblemSize problem_size(const ocp::Problem& problem);
+
 /// Result of a trajectory solve. Before solve(): status kNotRun, NaN numbers, empty arrays.
 struct TrajectoryResult {
   core::Status status = core::Status::kNotRun;

@@ -20,46 +20,70 @@
 
 namespace tron::solvers {
 
-/// Options of TRON-iLQR. Defaults reach a relative gap <= 1e-6 on convex linear problems.
+/// Options of TRON-iLQR. The defaults alone reach a certified relative gap <= 1e-6 on convex
+/// linear problems (tests/solvers/tron_ilqr_test.cpp checks this on random problems).
 struct TronIlqrOptions {
   /// Outer iterations (dual updates). >= 1.
   int max_iterations = 300;
-  /// eta of the first outer iteration (> 0).
+  /// eta of the first outer iteration (finite, > 0).
   double eta_initial = 1.0;
-  /// eta_{k+1} = max(eta_min, eta_decrease * eta_k); 1 keeps eta fixed. In (0, 1].
-  double eta_decrease = 1.0;
-  /// Floor of the eta schedule (> 0, <= eta_initial).
+  /// eta_{k+1} = max(eta_min, eta_decrease * eta_k); 1 keeps eta fixed (the paper's satellite,
+  /// needle and robot tasks). In (0, 1].
+  double eta_decrease = 0.5;
+  /// Floor of the eta schedule (finite, > 0, <= eta_initial).
   double eta_min = 1e-6;
-  /// Initial duals for every 2-piece term (theta_1, theta_2); empty = uniform. Entries > 0.
+  /// Initial duals for every term (theta_1, ..., theta_K, entries > 0, normalised); empty =
+  /// uniform 1/K. Every max-term of the problem must then have K pieces.
   Eigen::VectorXd initial_theta;
-  /// Inner tolerance schedule eps_k = max(inner_tolerance_min, eps_0 * decrease^k) on the
-  /// inf-norm of the smoothed gradient in u.
+  /// Inner tolerance schedule eps_k = max(inner_tolerance_min, inner_tolerance_initial *
+  /// inner_tolerance_decrease^k) on the inf-norm of the smoothed gradient in u. Initial and min
+  /// finite and >= 0 (min <= initial); decrease in (0, 1].
   double inner_tolerance_initial = 1e-3;
   double inner_tolerance_decrease = 0.5;
   double inner_tolerance_min = 1e-10;
   /// Maximum inner iLQR iterations per outer iteration. >= 1.
   int max_inner_iterations = 50;
-  /// Stop when the non-smooth stationarity measure is below this (0 disables).
+  /// Stop (kConverged) when the stationarity measure max(|grad_u (f + sum lambda g)|_inf,
+  /// sum lambda_j (max g - g_j)) is at most this (finite, >= 0; 0 disables). Used when no
+  /// finite certificate is available (otherwise the gap decides, which is the sharper test).
   double stationarity_tolerance = 1e-9;
-  /// Stop when the certified relative gap is below this (convex linear problems; 0 disables).
+  /// Stop (kConverged) when the certified relative gap (objective - lower_bound) /
+  /// max(1, |objective|) is at most this (convex linear problems; finite, >= 0; 0 disables).
   double gap_tolerance = 1e-7;
-  /// Compute the certificate when the problem is convex linear.
+  /// Compute the certificate (one exact Riccati pass per outer iteration) when the problem is
+  /// convex linear.
   bool certify = true;
-  /// Wall-time budget in seconds.
+  /// Wall-time budget in seconds (> 0).
   double time_limit_s = std::numeric_limits<double>::infinity();
-  /// Options of the inner iLQR (its log and callback are not used).
+  /// Options of the inner iLQR (gradient_tolerance and max_iterations are replaced by the
+  /// schedule above; its log and callback are not used).
   IlqrOptions inner;
-  /// Iteration log (null = silent); not owned. verbosity 2 adds inner rows.
+  /// Iteration log (null = silent); not owned. One row per outer iteration (>= 0; 0 = silent).
   std::ostream* log = nullptr;
   int verbosity = 1;
+  /// Called after every outer iteration; returning false stops with kUserStop.
   core::IterationCallback callback;
 
+  /// Empty when valid, else one line per broken rule naming field, value and rule (the inner
+  /// options' lines are prefixed `TronIlqrOptions::inner.`).
   [[nodiscard]] std::string validate() const;
 };
 
 class TronIlqrWorkspace;
 
-/// TRON-iLQR on a problem; the problem must outlive the solver.
+/// TRON-iLQR on a problem; the problem must outlive the solver. Construction allocates every
+/// buffer; solve(u0, result) on a result of an earlier solve allocates nothing.
+///
+/// Example:
+/// \code
+///   tron::solvers::TronIlqrOptions options;
+///   options.eta_initial = 0.1;
+///   options.eta_decrease = 1.0;                      // fixed eta, as the paper's satellite task
+///   options.initial_theta = Eigen::Vector2d(0.5, 0.5);
+///   tron::solvers::TronIlqr tron(problem, options);
+///   tron::solvers::TrajectoryResult r = tron.solve(u0);
+///   // r.objective, r.lower_bound, r.gap (convex linear problems), r.duals, r.history ...
+/// \endcode
 class TronIlqr {
  public:
   using Options = TronIlqrOptions;
@@ -72,9 +96,20 @@ class TronIlqr {
 
   /// Solves from controls u0 (m x T). Duals start from options().initial_theta.
   TrajectoryResult solve(const ocp::ControlTrajectory& u0);
-  /// Solves from controls u0 and given duals (warm start).
+  /// Solves from controls u0 and given duals (warm start; sized for the problem).
   TrajectoryResult solve(const ocp::ControlTrajectory& u0, const ocp::DualWeights& duals);
+  /// As above, writing into `result` (allocation-free when `result` is from an earlier solve
+  /// of this solver).
+  void solve(const ocp::ControlTrajectory& u0, const ocp::DualWeights& duals,
+             TrajectoryResult& result);
+  void solve(const ocp::ControlTrajectory& u0, TrajectoryResult& result);
 
+  /// The duals solve(u0) starts from.
+  const ocp::DualWeights& initial_duals() const;
+  /// True when lower bounds are computed (options().certify and Problem::is_convex_linear()).
+  bool certifies() const;
+
+  const ocp::Problem& problem() const { return *problem_; }
   const Options& options() const { return options_; }
 
  private:

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// Dual checks of TRON's iterate for duals theta on the simplex (one vector per step and term):
+//  - stationarity: the gradient in u, through the dynamics (adjoint pass), of the Lagrangian
+//    f + sum_ij theta_ij g_ij, and the complementarity sum_ij theta_ij (max_k g_ik - g_ij);
+//  - on convex linear problems, the exact lower bound
+//      LB(theta) = min over trajectories of f + sum_ij theta_ij g_ij  <=  optimum
+//    (weak duality: sum_j theta_j g_j <= max_j g_j). That minimisation is an LQ problem whose
+//    data one derivative evaluation gives exactly; one Riccati pass solves it and LB is the
+//    Lagrangian evaluated at the rolled-out minimiser.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <limits>
+#include <vector>
+
+#include "tron/ocp/dual_weights.hpp"
+#include "tron/ocp/problem.hpp"
+
+namespace tron::solvers {
+
+/// What LqCertificate::evaluate() found.
+struct DualCheck {
+  /// Inf-norm over t of d/du_t [f + sum theta g] (through the dynamics).
+  double gradient_norm = std::numeric_limits<double>::quiet_NaN();
+  /// sum_ij theta_ij (max_k g_ik - g_ij) >= 0.
+  double complementarity = std::numeric_limits<double>::quiet_NaN();
+  /// LB(theta): a certified lower bound on the optimum; -inf when the LQ problem is not
+  /// strictly convex in u (then no finite bound is claimed); NaN when not computed.
+  double lower_bound = std::numeric_limits<double>::quiet_NaN();
+  /// False when a bound was asked for but the Riccati pass met a Quu that is not (numerically)
+  /// positive definite.
+  bool strictly_convex = true;
+};
+
+/// Evaluates DualCheck for a problem; sized in the constructor, allocation-free afterwards.
+/// The problem must outlive this object.
+class LqCertificate {
+ public:
+  explicit LqCertificate(const ocp::Problem& problem);
+
+  /// True when lower bounds are available (Problem::is_convex_linear()).
+  bool can_bound() const { return can_bound_; }
+
+  /// At (x, u) (x the rollout of u) with duals `duals` (log-weights, normalised): the
+  /// stationarity numbers and, when `bound` and can_bound(), the lower bound.
+  DualCheck evaluate(const ocp::DualWeights& duals,
+                     const ocp::StateTrajectory& x,
+                     const ocp::ControlTrajectory& u,
+                     bool bound);
+
+  /// Minimiser of the last bound's LQ problem (m x T) and its states (n x (T+1)).
+  const ocp::ControlTrajectory& minimiser_controls() const { return u_star_; }
+  const ocp::StateTrajectory& minimiser_states() const { return x_star_; }
+
+  /// Quu of the Riccati pass counts as strictly convex when (min/max Cholesky pivot)^2, an
+  /// estimate of its reciprocal condition number, exceeds this (default 1e-13).
+  void set_rcond_threshold(double threshold) { rcond_threshold_ = threshold; }
+
+ private:
+  double lagrangian_stage(const ocp::Cost& cost,
+                          const ocp::DualWeights& duals,
+                          int t,
+                          const Eigen::Ref<const Eigen::VectorXd>& x,
+                          const Eigen::Ref<const Eigen::VectorXd>& u);
+  bool riccati();
+
+  const ocp::Problem* problem_;
+  bool can_bound_;
+  int T_, n_, m_;
+  double rcond_threshold_ = 1e-13;
+  std::vector<Eigen::MatrixXd> fx_, fu_, lxx_, lux_, luu_;
+  std::vector<Eigen::VectorXd> lx_, lu_;
+  std::vector<Eigen::VectorXd> k_;
+  std::vector<Eigen::MatrixXd> K_;
+  Eigen::VectorXd g_, theta_;
+  Eigen::MatrixXd gx_, gu_;
+  Eigen::VectorXd x_next_, no_u_, no_lu_;
+  Eigen::MatrixXd no_lux_, no_luu_;
+  Eigen::VectorXd p_, p_next_, grad_u_, dx_;
+  Eigen::VectorXd Vx_, Qx_, Qu_;
+  Eigen::MatrixXd Vxx_, Qxx_, Qux_, Quu_, VxxFx_, VxxFu_, tmp_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  ocp::ControlTrajectory u_star_;
+  ocp::StateTrajectory x_star_;
+};
+
+}  // namespace tron::solvers

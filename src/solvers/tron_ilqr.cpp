@@ -1,0 +1,377 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// TRON-iLQR (paper Algorithm 2): warm-started iLQR on the smoothed objective, dual update
+// theta <- softmax(log theta + g / eta), eta schedule, stationarity and (convex linear
+// problems) the certified gap after every outer iteration.
+#include "tron/solvers/tron_ilqr.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "ilqr_workspace.hpp"
+#include "option_rules.hpp"
+#include "tron/core/iteration_log.hpp"
+#include "tron/core/smoothing.hpp"
+#include "tron/solvers/active_piece_objective.hpp"
+#include "tron/solvers/lq_certificate.hpp"
+#include "tron/solvers/smoothed_objective.hpp"
+
+namespace tron::solvers {
+
+std::string validate_ilqr_options(const IlqrOptions& o, const std::string& prefix);
+
+std::string TronIlqrOptions::validate() const {
+  detail::OptionRules rules("TronIlqrOptions::");
+  rules.require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
+  rules.require(std::isfinite(eta_initial) && eta_initial > 0.0, "eta_initial", eta_initial,
+                "must be finite and > 0");
+  rules.require(eta_decrease > 0.0 && eta_decrease <= 1.0, "eta_decrease", eta_decrease,
+                "must lie in (0, 1]");
+  rules.require(std::isfinite(eta_min) && eta_min > 0.0 && eta_min <= eta_initial, "eta_min",
+                eta_min, "must be finite, > 0 and <= eta_initial");
+  for (Eigen::Index j = 0; j < initial_theta.size(); ++j) {
+    const std::string field = "initial_theta[" + std::to_string(j) + "]";
+    rules.require(std::isfinite(initial_theta[j]) && initial_theta[j] > 0.0, field.c_str(),
+                  initial_theta[j], "must be finite and > 0");
+  }
+  rules.require(initial_theta.size() != 1, "initial_theta.size()",
+                static_cast<double>(initial_theta.size()), "must be 0 (uniform) or >= 2");
+  rules.require(detail::finite_nonnegative(inner_tolerance_initial), "inner_tolerance_initial",
+                inner_tolerance_initial, "must be finite and >= 0");
+  rules.require(inner_tolerance_decrease > 0.0 && inner_tolerance_decrease <= 1.0,
+                "inner_tolerance_decrease", inner_tolerance_decrease, "must lie in (0, 1]");
+  rules.require(detail::finite_nonnegative(inner_tolerance_min) &&
+                    inner_tolerance_min <= inner_tolerance_initial,
+                "inner_tolerance_min", inner_tolerance_min,
+                "must be finite, >= 0 and <= inner_tolerance_initial");
+  rules.require(max_inner_iterations >= 1, "max_inner_iterations", max_inner_iterations,
+                "must be >= 1");
+  rules.require(detail::finite_nonnegative(stationarity_tolerance), "stationarity_tolerance",
+                stationarity_tolerance, "must be finite and >= 0");
+  rules.require(detail::finite_nonnegative(gap_tolerance), "gap_tolerance", gap_tolerance,
+                "must be finite and >= 0");
+  rules.require(time_limit_s > 0.0, "time_limit_s", time_limit_s, "must be > 0");
+  rules.require(verbosity >= 0, "verbosity", verbosity, "must be >= 0");
+  rules.append(validate_ilqr_options(inner, "TronIlqrOptions::inner."));
+  return rules.lines();
+}
+
+namespace {
+
+IlqrOptions inner_options(const TronIlqrOptions& options) {
+  IlqrOptions inner = options.inner;
+  inner.log = nullptr;
+  inner.callback = nullptr;
+  inner.max_iterations = options.max_inner_iterations;
+  inner.time_limit_s = options.time_limit_s;
+  return inner;
+}
+
+void check_duals(const ocp::Problem& problem, const ocp::DualWeights& duals) {
+  if (duals.horizon() != problem.horizon() ||
+      duals.num_stage_terms() != problem.stage_cost().num_max_terms() ||
+      duals.num_terminal_terms() != problem.terminal_cost().num_max_terms() ||
+      duals.flat().size() != ocp::DualWeights(problem).flat().size()) {
+    throw std::invalid_argument("TronIlqr::solve: duals are not sized for the problem");
+  }
+  if (!duals.flat().allFinite()) {
+    throw std::invalid_argument("TronIlqr::solve: duals are not finite");
+  }
+}
+
+int largest_piece_count(const ocp::Problem& problem) {
+  return std::max({1, problem.stage_cost().max_pieces(), problem.terminal_cost().max_pieces()});
+}
+
+}  // namespace
+
+class TronIlqrWorkspace {
+ public:
+  TronIlqrWorkspace(const ocp::Problem& problem, const TronIlqrOptions& options)
+      : initial_duals(problem),
+        duals(problem),
+        smoothed(problem, duals, options.eta_initial),
+        inner(problem, smoothed, inner_options(options)),
+        truth(problem),
+        certificate(problem),
+        g(largest_piece_count(problem)),
+        u_previous(problem.control_dim(), problem.horizon()) {
+    if (options.initial_theta.size() > 0) {
+      try {
+        initial_duals.set_all(options.initial_theta);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(
+            std::string("TronIlqrOptions::initial_theta: does not fit the problem's max-terms (") +
+            e.what() + ")");
+      }
+    }
+  }
+
+  ocp::DualWeights initial_duals;
+  ocp::DualWeights duals;
+  SmoothedObjective smoothed;
+  Ilqr inner;
+  ActivePieceObjective truth;
+  LqCertificate certificate;
+  Eigen::VectorXd g;
+  ocp::ControlTrajectory u_previous;
+  double setup_time_s = 0.0;
+};
+
+TronIlqr::TronIlqr(const ocp::Problem& problem, Options options)
+    : problem_(&problem), options_(std::move(options)) {
+  const Clock::time_point start = Clock::now();
+  const std::string errors = options_.validate();
+  if (!errors.empty()) throw std::invalid_argument(errors);
+  workspace_ = std::make_unique<TronIlqrWorkspace>(problem, options_);
+  workspace_->setup_time_s = seconds_since(start);
+}
+
+TronIlqr::~TronIlqr() = default;
+TronIlqr::TronIlqr(TronIlqr&&) noexcept = default;
+TronIlqr& TronIlqr::operator=(TronIlqr&&) noexcept = default;
+
+const ocp::DualWeights& TronIlqr::initial_duals() const { return workspace_->initial_duals; }
+
+bool TronIlqr::certifies() const { return options_.certify && workspace_->certificate.can_bound(); }
+
+TrajectoryResult TronIlqr::solve(const ocp::ControlTrajectory& u0) {
+  TrajectoryResult result;
+  solve(u0, workspace_->initial_duals, result);
+  return result;
+}
+
+TrajectoryResult TronIlqr::solve(const ocp::ControlTrajectory& u0, const ocp::DualWeights& duals) {
+  TrajectoryResult result;
+  solve(u0, duals, result);
+  return result;
+}
+
+void TronIlqr::solve(const ocp::ControlTrajectory& u0, TrajectoryResult& result) {
+  solve(u0, workspace_->initial_duals, result);
+}
+
+void TronIlqr::solve(const ocp::ControlTrajectory& u0,
+                     const ocp::DualWeights& duals_in,
+                     TrajectoryResult& result) {
+  problem_->check_controls(u0);
+  check_duals(*problem_, duals_in);
+  const Clock::time_point start = Clock::now();
+  TronIlqrWorkspace& ws = *workspace_;
+  const ocp::Problem& problem = *problem_;
+  const int T = problem.horizon();
+  const int n = problem.state_dim();
+  const int m = problem.control_dim();
+  const bool certify = certifies();
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+  // Result storage (allocates only the first time a result is used).
+  if (result.x.rows() != n || result.x.cols() != T + 1) result.x.resize(n, T + 1);
+  if (result.u.rows() != m || result.u.cols() != T) result.u.resize(m, T);
+  result.history.reserve(static_cast<std::size_t>(options_.max_iterations) + 1);
+  result.message.reserve(256);
+  result.certificate_note.reserve(128);
+  result.history.clear();
+  result.solver = "tron";
+  result.certificate_note.clear();
+  result.problem_size = problem_size(problem);
+  result.lower_bound = result.gap = result.stationarity = result.complementarity = kNaN;
+  result.max_violation = kNaN;
+
+  if (&duals_in != &ws.duals) ws.duals = duals_in;
+  ws.inner.reset_counters();
+  ws.inner.reset_regularization();
+  ocp::ControlTrajectory& u = result.u;
+  ocp::StateTrajectory& x = result.x;
+  u = u0;
+
+  // Row 0: the initial guess (and the bound of the initial duals).
+  x.col(0) = problem.x0();
+  for (int t = 0; t < T; ++t) problem.dynamics().step(t, x.col(t), u.col(t), x.col(t + 1));
+  double J = x.allFinite() ? ws.truth.total(x, u) : std::numeric_limits<double>::infinity();
+  result.initial_objective = J;
+  core::IterationLog log(options_.verbosity > 0 ? options_.log : nullptr,
+                         core::IterationLogColumns{certify, false, false});
+  double best_bound = -std::numeric_limits<double>::infinity();
+  bool bound_ever_trivial = false;
+  auto relative_gap = [](double objective, double bound) {
+    return (objective - bound) / std::max(1.0, std::abs(objective));
+  };
+
+  core::Status status = core::Status::kMaxIterations;
+  char reason[240] = {0};
+  int outer = 0;
+  int inner_total = 0;
+  double eta = options_.eta_initial;
+  double eps = options_.inner_tolerance_initial;
+  double last_gradient = kNaN;
+  DualCheck check;
+
+  if (!std::isfinite(J)) {
+    status = core::Status::kNumericalError;
+    std::snprintf(reason, sizeof(reason), "the rollout of the initial controls is not finite");
+  } else {
+    core::IterationRecord r0;
+    r0.iteration = 0;
+    r0.objective = J;
+    if (certify) {
+      const Clock::time_point t0 = Clock::now();
+      check = ws.certificate.evaluate(ws.duals, x, u, true);
+      result.times.certificate_s += seconds_since(t0);
+      if (check.lower_bound > best_bound) best_bound = check.lower_bound;
+      if (!check.strictly_convex) bound_ever_trivial = true;
+      r0.lower_bound = best_bound;
+      r0.gap = relative_gap(J, best_bound);
+    }
+    r0.time_s = seconds_since(start);
+    result.history.push_back(r0);
+    log.row(r0);
+    if (options_.callback && !options_.callback(r0)) {
+      status = core::Status::kUserStop;
+      std::snprintf(reason, sizeof(reason), "the callback stopped the solve at iteration 0");
+    } else {
+      for (outer = 1; outer <= options_.max_iterations; ++outer) {
+        if (seconds_since(start) >= options_.time_limit_s) {
+          status = core::Status::kTimeLimit;
+          std::snprintf(reason, sizeof(reason), "time limit %.3g s reached after %d iterations",
+                        options_.time_limit_s, outer - 1);
+          --outer;
+          break;
+        }
+        ws.u_previous = u;
+        // 1. Minimise the smoothed objective, warm-started (Algorithm 2, line 5).
+        ws.smoothed.set_eta(eta);
+        core::Status inner_status = core::Status::kNotRun;
+        const int inner_iterations = ws.inner.minimize(u, x, eps, options_.max_inner_iterations,
+                                                       &last_gradient, &inner_status);
+        inner_total += inner_iterations;
+        if (inner_status == core::Status::kNumericalError) {
+          status = core::Status::kNumericalError;
+          std::snprintf(reason, sizeof(reason),
+                        "the inner iLQR met non-finite values at outer iteration %d; returning the "
+                        "last finite iterate",
+                        outer);
+          break;
+        }
+        // 2. Dual update theta <- softmax(log theta + g / eta) (line 6).
+        const Clock::time_point dual_start = Clock::now();
+        for (int t = 0; t <= T; ++t) {
+          const bool terminal = t == T;
+          const ocp::Cost& cost = terminal ? problem.terminal_cost() : problem.stage_cost();
+          for (int i = 0; i < cost.num_max_terms(); ++i) {
+            const ocp::MaxTerm& term = cost.max_term(i);
+            auto gi = ws.g.head(term.num_pieces());
+            if (terminal) {
+              term.values(t, x.col(t), u.col(0).head(0), gi);
+            } else {
+              term.values(t, x.col(t), u.col(t), gi);
+            }
+            core::dual_update(gi, eta, ws.duals.log_theta(t, i));
+          }
+        }
+        result.times.dual_update_s += seconds_since(dual_start);
+        // 3. Stationarity with the new duals (= the weights at the inner solution) and, on
+        //    convex linear problems, the lower bound they certify.
+        const Clock::time_point check_start = Clock::now();
+        check = ws.certificate.evaluate(ws.duals, x, u, certify);
+        result.times.certificate_s += seconds_since(check_start);
+        if (certify) {
+          if (check.lower_bound > best_bound) best_bound = check.lower_bound;
+          if (!check.strictly_convex) bound_ever_trivial = true;
+        }
+        J = ws.truth.total(x, u);
+        const double stationarity = std::max(check.gradient_norm, check.complementarity);
+
+        core::IterationRecord r;
+        r.iteration = outer;
+        r.objective = J;
+        r.eta = eta;
+        r.stationarity = last_gradient;
+        r.inner_iterations = inner_iterations;
+        r.step_norm = (u - ws.u_previous).cwiseAbs().maxCoeff();
+        r.time_s = seconds_since(start);
+        if (certify) {
+          r.lower_bound = best_bound;
+          r.gap = relative_gap(J, best_bound);
+        }
+        if (result.history.size() < result.history.capacity()) result.history.push_back(r);
+        log.row(r);
+        if (!std::isfinite(J)) {
+          status = core::Status::kNumericalError;
+          std::snprintf(reason, sizeof(reason), "the objective is not finite at iteration %d",
+                        outer);
+          break;
+        }
+        if (options_.callback && !options_.callback(r)) {
+          status = core::Status::kUserStop;
+          std::snprintf(reason, sizeof(reason), "the callback stopped the solve at iteration %d",
+                        outer);
+          break;
+        }
+        if (certify && options_.gap_tolerance > 0.0 && r.gap <= options_.gap_tolerance) {
+          status = core::Status::kConverged;
+          std::snprintf(reason, sizeof(reason),
+                        "certified relative gap %.3e <= %.1e (lower bound %.12e)", r.gap,
+                        options_.gap_tolerance, best_bound);
+          break;
+        }
+        // With a finite certificate the gap decides; otherwise the stationarity measure does.
+        const bool certified = certify && std::isfinite(best_bound);
+        if (!certified && options_.stationarity_tolerance > 0.0 &&
+            stationarity <= options_.stationarity_tolerance) {
+          status = core::Status::kConverged;
+          std::snprintf(reason, sizeof(reason),
+                        "stationarity %.3e <= %.1e (gradient %.3e, complementarity %.3e)",
+                        stationarity, options_.stationarity_tolerance, check.gradient_norm,
+                        check.complementarity);
+          break;
+        }
+        if (outer == options_.max_iterations) break;
+        eta = std::max(options_.eta_min, options_.eta_decrease * eta);
+        eps = std::max(options_.inner_tolerance_min, options_.inner_tolerance_decrease * eps);
+      }
+      if (outer > options_.max_iterations) outer = options_.max_iterations;
+      if (status == core::Status::kMaxIterations) {
+        std::snprintf(reason, sizeof(reason),
+                      "%d outer iterations done; stationarity %.3e, gap %.3e",
+                      outer, std::max(check.gradient_norm, check.complementarity),
+                      certify ? relative_gap(J, best_bound) : kNaN);
+      }
+    }
+  }
+
+  const IlqrCounters& counters = ws.inner.counters();
+  result.status = status;
+  result.message.assign(reason);
+  result.iterations = outer;
+  result.inner_iterations = inner_total;
+  result.line_search_steps = counters.line_search_steps;
+  result.rejected_steps = counters.rejected_steps;
+  result.times.derivatives_s = counters.times.derivatives_s;
+  result.times.backward_pass_s = counters.times.backward_pass_s;
+  result.times.line_search_s = counters.times.line_search_s;
+  result.objective = J;
+  result.duals = ws.duals;
+  result.final_eta = eta;
+  result.stationarity = std::max(check.gradient_norm, check.complementarity);
+  result.complementarity = check.complementarity;
+  if (certify) {
+    result.lower_bound = best_bound;
+    result.gap = relative_gap(J, best_bound);
+    if (bound_ever_trivial && !std::isfinite(best_bound)) {
+      result.certificate_note.assign(
+          "no finite bound: the Lagrangian's LQ problem is not strictly convex in u (some Quu "
+          "of its Riccati pass is singular); lower_bound = -inf");
+    }
+  } else if (options_.certify) {
+    result.certificate_note.assign(
+        "not certified: the problem is not convex linear (linear dynamics, convex quadratic "
+        "smooth parts, affine pieces)");
+  }
+  result.setup_time_s = ws.setup_time_s;
+  result.time_s = seconds_since(start);
+}
+
+}  // namespace tron::solvers
