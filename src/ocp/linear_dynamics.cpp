@@ -62,4 +62,25 @@ std::unique_ptr<Dynamics> LinearDynamics::clone() const {
   return std::make_unique<LinearDynamics>(*this);
 }
 
+LinearDynamics linearization(const Dynamics& dynamics,
+                             const Eigen::Ref<const Eigen::VectorXd>& x_bar,
+                             const Eigen::Ref<const Eigen::VectorXd>& u_bar,
+                             int t) {
+  const int n = dynamics.state_dim(), m = dynamics.control_dim();
+  if (x_bar.size() != n || u_bar.size() != m) {
+    throw std::invalid_argument("linearization: x_bar has size " + std::to_string(x_bar.size()) +
+                                " and u_bar " + std::to_string(u_bar.size()) +
+                                ", the dynamics take " + std::to_string(n) + " and " +
+                                std::to_string(m));
+  }
+  if (!x_bar.allFinite() || !u_bar.allFinite()) {
+    throw std::invalid_argument("linearization: x_bar or u_bar is not finite");
+  }
+  Eigen::VectorXd next(n);
+  Eigen::MatrixXd A(n, n), B(n, m);
+  dynamics.linearize(t, x_bar, u_bar, next, A, B);
+  Eigen::VectorXd c = next - A * x_bar - B * u_bar;
+  return LinearDynamics(std::move(A), std::move(B), std::move(c));
+}
+
 }  // namespace tron::ocp

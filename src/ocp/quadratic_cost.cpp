@@ -39,6 +39,45 @@ inline Eigen::Index reference_column(const Eigen::MatrixXd& ref, int t) {
   return ref.cols() == 1 ? 0 : t;
 }
 
+// How a weight matrix is applied: skipped, as its diagonal, or in full.
+inline QuadraticCost::Structure structure_of(const Eigen::MatrixXd& M) {
+  if (M.isZero(0.0)) return QuadraticCost::Structure::kZero;
+  const Eigen::MatrixXd off = M - Eigen::MatrixXd(M.diagonal().asDiagonal());
+  return off.isZero(0.0) ? QuadraticCost::Structure::kDiagonal : QuadraticCost::Structure::kDense;
+}
+
+// Returns d'Md for d = z - ref (M symmetric) and, when `gradient` is given, adds factor * M d
+// to it. One pass over M; no temporaries.
+template <class Gradient>
+double quadratic_form(const Eigen::MatrixXd& M,
+                      QuadraticCost::Structure structure,
+                      const Eigen::Ref<const Eigen::VectorXd>& z,
+                      const Eigen::MatrixXd::ConstColXpr& ref,
+                      double factor,
+                      Gradient* gradient) {
+  double v = 0.0;
+  switch (structure) {
+    case QuadraticCost::Structure::kZero:
+      break;
+    case QuadraticCost::Structure::kDiagonal:
+      for (Eigen::Index i = 0; i < z.size(); ++i) {
+        const double d = z[i] - ref[i];
+        const double md = M(i, i) * d;
+        v += d * md;
+        if (gradient) (*gradient)[i] += factor * md;
+      }
+      break;
+    case QuadraticCost::Structure::kDense:
+      for (Eigen::Index j = 0; j < z.size(); ++j) {
+        const double md = M.col(j).dot(z - ref);  // (M d)_j, M symmetric
+        v += (z[j] - ref[j]) * md;
+        if (gradient) (*gradient)[j] += factor * md;
+      }
+      break;
+  }
+  return v;
+}
+
 }  // namespace
 
 QuadraticCost::QuadraticCost(Eigen::MatrixXd Q, Eigen::MatrixXd R)
@@ -49,6 +88,8 @@ QuadraticCost::QuadraticCost(Eigen::MatrixXd Q, Eigen::MatrixXd R)
   u_ref_ = Eigen::MatrixXd::Zero(R_.rows(), 1);
   q_ = Eigen::VectorXd::Zero(Q_.rows());
   r_ = Eigen::VectorXd::Zero(R_.rows());
+  q_structure_ = structure_of(Q_);
+  r_structure_ = structure_of(R_);
   update_convexity();
 }
 
@@ -135,11 +176,11 @@ double QuadraticCost::value(int t,
   const Eigen::Index n = Q_.rows(), m = R_.rows();
   TRON_ASSERT(x.size() == n && (m == 0 || u.size() == m));
   const auto xr = x_ref_.col(reference_column(x_ref_, t));
-  double v = 0.0;
-  for (Eigen::Index j = 0; j < n; ++j) v += (x[j] - xr[j]) * Q_.col(j).dot(x - xr);
+  Eigen::VectorXd* none = nullptr;
+  double v = quadratic_form(Q_, q_structure_, x, xr, 0.0, none);
   if (m > 0) {
     const auto ur = u_ref_.col(reference_column(u_ref_, t));
-    for (Eigen::Index j = 0; j < m; ++j) v += (u[j] - ur[j]) * R_.col(j).dot(u - ur);
+    v += quadratic_form(R_, r_structure_, u, ur, 0.0, none);
     if (has_cross_) {
       for (Eigen::Index j = 0; j < n; ++j) v += 2.0 * (x[j] - xr[j]) * N_.col(j).dot(u - ur);
     }
@@ -161,24 +202,41 @@ double QuadraticCost::add_derivatives(int t,
   TRON_ASSERT(x.size() == n && lx.size() == n && lxx.rows() == n && lxx.cols() == n);
   const double s2 = 2.0 * scale_;
   const auto xr = x_ref_.col(reference_column(x_ref_, t));
-  for (Eigen::Index j = 0; j < n; ++j) lx += (s2 * (x[j] - xr[j])) * Q_.col(j);
-  lxx += s2 * Q_;
-  if (has_linear_) lx += scale_ * q_;
+  double v = quadratic_form(Q_, q_structure_, x, xr, s2, &lx);
+  if (q_structure_ == Structure::kDiagonal) {
+    lxx.diagonal() += s2 * Q_.diagonal();
+  } else if (q_structure_ == Structure::kDense) {
+    lxx += s2 * Q_;
+  }
+  if (has_linear_) {
+    lx += scale_ * q_;
+    v += q_.dot(x);
+  }
   if (m > 0) {
     TRON_ASSERT(u.size() == m && lu.size() == m && luu.rows() == m && lux.rows() == m);
     const auto ur = u_ref_.col(reference_column(u_ref_, t));
-    for (Eigen::Index j = 0; j < m; ++j) lu += (s2 * (u[j] - ur[j])) * R_.col(j);
-    luu += s2 * R_;
+    v += quadratic_form(R_, r_structure_, u, ur, s2, &lu);
+    if (r_structure_ == Structure::kDiagonal) {
+      luu.diagonal() += s2 * R_.diagonal();
+    } else if (r_structure_ == Structure::kDense) {
+      luu += s2 * R_;
+    }
     if (has_cross_) {
       for (Eigen::Index j = 0; j < n; ++j) {
-        lx[j] += s2 * N_.col(j).dot(u - ur);
-        lu += (s2 * (x[j] - xr[j])) * N_.col(j);
+        const double nte = N_.col(j).dot(u - ur);  // (N'e)_j
+        const double dj = x[j] - xr[j];
+        v += 2.0 * dj * nte;
+        lx[j] += s2 * nte;
+        lu += (s2 * dj) * N_.col(j);
       }
       lux += s2 * N_;
     }
-    if (has_linear_) lu += scale_ * r_;
+    if (has_linear_) {
+      lu += scale_ * r_;
+      v += r_.dot(u);
+    }
   }
-  return value(t, x, u);
+  return scale_ * v;
 }
 
 std::string QuadraticCost::validate(int state_dim, int control_dim, int last_step) const {

@@ -9,6 +9,9 @@
 #include <cstdlib>
 
 #include "alloc_counter.hpp"
+#include "models.hpp"
+#include "tron/ocp/autodiff.hpp"
+#include "tron/ocp/integrators.hpp"
 #include "tron/ocp/linear_dynamics.hpp"
 #include "tron/ocp/max_terms.hpp"
 #include "tron/ocp/problem.hpp"
@@ -144,6 +147,53 @@ TEST(NoAllocation, LinearModelHotPaths) {
   sink += problem.terminal_cost().smooth()->value(horizon, x.col(horizon), none);
   const long allocations = stop_counting_allocations();
   EXPECT_TRUE(ok);
+  EXPECT_TRUE(std::isfinite(sink));
+  EXPECT_EQ(allocations, 0);
+}
+
+TEST(NoAllocation, AutoDiffHotPaths) {
+  if (!allocation_counting_available()) GTEST_SKIP() << "not available under sanitizers";
+  const auto rk4 = make_continuous_dynamics<3, 2>(test_models::UnicycleOde(), 0.1);
+  const auto rk3 = make_continuous_dynamics<2, 1>(test_models::PendulumOde(), 0.1,
+                                                  Integrator::kRk3);
+  const AutoDiffDynamics<test_models::WildMap, 3, 2> wild;  // exp, log, sqrt, atan2, tanh
+  const AutoDiffSmoothCost<test_models::WildCost, 3, 2> cost;
+  const AutoDiffSmoothCost<test_models::TerminalCost, 3, 0> terminal;
+  const AutoDiffMaxTerm<test_models::ThreePieces, 3, 2, 3> pieces;
+  const AutoDiffMaxTerm<test_models::DiscObstacle, 3, 0, 2> hinge_term;
+  const Eigen::VectorXd x = Eigen::Vector3d(0.1, -0.3, 0.5), u = Eigen::Vector2d(0.7, -0.2);
+  const Eigen::VectorXd x2 = Eigen::Vector2d(0.4, 0.1), u1 = Eigen::VectorXd::Constant(1, 0.3);
+  const Eigen::VectorXd w3 = Eigen::Vector3d(0.2, 0.3, 0.5), w2 = Eigen::Vector2d(0.4, 0.6);
+  const Eigen::VectorXd none;
+  Eigen::VectorXd next(3), next2(2), lx(3), lu(2), g3(3), g2(2), lu0;
+  Eigen::MatrixXd fx(3, 3), fu(3, 2), fx2(2, 2), fu2(2, 1), lxx(3, 3), lux(2, 3), luu(2, 2);
+  Eigen::MatrixXd gx3(3, 3), gu3(2, 3), gx2(3, 2), gu2(2, 2), lux0(0, 3), luu0(0, 0);
+  lx.setZero();
+  lu.setZero();
+  lxx.setZero();
+  lux.setZero();
+  luu.setZero();
+  rk4->linearize(0, x, u, next, fx, fu);  // warm-up
+
+  start_counting_allocations();
+  double sink = 0.0;
+  for (int t = 0; t < 5; ++t) {
+    rk4->step(t, x, u, next);
+    rk4->linearize(t, x, u, next, fx, fu);
+    rk3->linearize(t, x2, u1, next2, fx2, fu2);
+    wild.step(t, x, u, next);
+    wild.linearize(t, x, u, next, fx, fu);
+    sink += cost.value(t, x, u) + cost.add_derivatives(t, x, u, lx, lu, lxx, lux, luu);
+    sink += terminal.value(t, x, none);
+    sink += terminal.add_derivatives(t, x, none, lx, lu0, lxx, lux0, luu0);
+    pieces.values(t, x, u, g3);
+    pieces.jacobians(t, x, u, g3, gx3, gu3);
+    pieces.add_weighted_hessians(t, x, u, w3, lxx, lux, luu);
+    hinge_term.jacobians(t, x, u, g2, gx2, gu2);
+    hinge_term.add_weighted_hessians(t, x, u, w2, lxx, lux, luu);
+    sink += g3.sum() + g2.sum() + next.sum() + fx.sum() + fx2.sum();
+  }
+  const long allocations = stop_counting_allocations();
   EXPECT_TRUE(std::isfinite(sink));
   EXPECT_EQ(allocations, 0);
 }

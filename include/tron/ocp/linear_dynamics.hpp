@@ -50,4 +50,13 @@ class LinearDynamics final : public Dynamics {
   Eigen::VectorXd c_;
 };
 
+/// The affine model of `dynamics` at (x_bar, u_bar) and step t: A = dF/dx, B = dF/du,
+/// c = F(x_bar, u_bar) - A x_bar - B u_bar. Exact when F is affine, e.g. any Runge-Kutta
+/// discretisation of a linear ODE (ocp/integrators.hpp), which then gains is_linear() and the
+/// certificate of TRON-iLQR. Throws std::invalid_argument on mis-sized or non-finite input.
+LinearDynamics linearization(const Dynamics& dynamics,
+                             const Eigen::Ref<const Eigen::VectorXd>& x_bar,
+                             const Eigen::Ref<const Eigen::VectorXd>& u_bar,
+                             int t = 0);
+
 }  // namespace tron::ocp

@@ -33,6 +33,9 @@ namespace tron::ocp {
 /// value() and add_derivatives() allocate nothing (O(n^2 + m^2 + nm) flops).
 class QuadraticCost final : public SmoothCost {
  public:
+  /// How Q and R are applied (detected at construction): skipped, diagonal or dense.
+  enum class Structure { kZero, kDiagonal, kDense };
+
   /// A stage cost with state weight Q (n x n) and control weight R (m x m).
   QuadraticCost(Eigen::MatrixXd Q, Eigen::MatrixXd R);
   /// A terminal cost (no control part): state weight Q (n x n).
@@ -92,6 +95,8 @@ class QuadraticCost final : public SmoothCost {
   Eigen::MatrixXd x_ref_, u_ref_;
   Eigen::VectorXd q_, r_;
   double scale_ = 1.0;
+  Structure q_structure_ = Structure::kDense;
+  Structure r_structure_ = Structure::kDense;
   bool has_cross_ = false;
   bool has_linear_ = false;
   bool convex_ = false;
