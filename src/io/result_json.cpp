@@ -107,7 +107,8 @@ Eigen::MatrixXd read_trajectory(const Json& value, const std::string& path) {
     }
     if (c == 0) rows = static_cast<Eigen::Index>(column.size());
     if (static_cast<Eigen::Index>(column.size()) != rows) {
-      detail::fail(column_path, "expected " + std::to_string(rows) + " numbers, got " +
+      detail::fail(column_path, "expected " + std::to_string(rows) +
+                                    (rows == 1 ? " number, got " : " numbers, got ") +
                                     std::to_string(column.size()));
     }
   }

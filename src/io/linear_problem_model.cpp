@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// to_problem: a linear-format spec as an ocp::Problem (LinearDynamics, QuadraticCost with
+// scale 1, one 2-piece term per nonzero L1 weight, AffineMaxTerm per max_terms entry).
+#include <memory>
+#include <stdexcept>
+#include <utility>
+
+#include "tron/io/linear_problem.hpp"
+#include "tron/ocp/cost.hpp"
+#include "tron/ocp/linear_dynamics.hpp"
+#include "tron/ocp/max_terms.hpp"
+#include "tron/ocp/quadratic_cost.hpp"
+
+namespace tron::io {
+namespace {
+
+Eigen::MatrixXd or_zero(const Eigen::MatrixXd& m, int rows, int cols) {
+  return m.size() == 0 ? Eigen::MatrixXd::Zero(rows, cols) : m;
+}
+
+// A max-term of the format: column j of ax (n x K) / au (m x K) is piece j (absent = 0).
+std::unique_ptr<ocp::MaxTerm> affine_term(const AffineMaxTermSpec& pieces, int n, int m) {
+  const int k = static_cast<int>(pieces.size());
+  Eigen::MatrixXd ax = Eigen::MatrixXd::Zero(n, k);
+  Eigen::MatrixXd au = Eigen::MatrixXd::Zero(m, k);
+  Eigen::VectorXd b(k);
+  for (int j = 0; j < k; ++j) {
+    if (pieces[j].ax.size() != 0) ax.col(j) = pieces[j].ax;
+    if (pieces[j].au.size() != 0) au.col(j) = pieces[j].au;
+    b(j) = pieces[j].b;
+  }
+  return std::make_unique<ocp::AffineMaxTerm>(std::move(ax), std::move(au), std::move(b));
+}
+
+void add_terms(ocp::Cost& cost, std::vector<std::unique_ptr<ocp::MaxTerm>> terms) {
+  for (auto& term : terms) cost.add_max_term(std::move(term));
+}
+
+}  // namespace
+
+ocp::Problem to_problem(const LinearProblemSpec& spec) {
+  if (std::string error = spec.validate(); !error.empty()) throw std::invalid_argument(error);
+  const int n = spec.state_dim();
+  const int m = spec.control_dim();
+
+  // Term order (the order of the duals in a result file): L1 on x (nonzero weights, by index),
+  // L1 on u (likewise), then max_terms in file order. Each L1 term is max(w x_i, -w x_i).
+  ocp::Cost stage;
+  auto stage_quadratic = std::make_unique<ocp::QuadraticCost>(or_zero(spec.stage.Q, n, n),
+                                                              or_zero(spec.stage.R, m, m));
+  if (spec.stage.x_ref.size() != 0) stage_quadratic->set_state_reference(spec.stage.x_ref);
+  if (spec.stage.u_ref.size() != 0) stage_quadratic->set_control_reference(spec.stage.u_ref);
+  stage.set_smooth(std::move(stage_quadratic));
+  if (spec.stage.l1_x.size() != 0) add_terms(stage, ocp::l1_states(spec.stage.l1_x));
+  if (spec.stage.l1_u.size() != 0) add_terms(stage, ocp::l1_controls(spec.stage.l1_u));
+  for (const AffineMaxTermSpec& term : spec.stage.max_terms) {
+    stage.add_max_term(affine_term(term, n, m));
+  }
+
+  ocp::Cost terminal;
+  auto terminal_quadratic = std::make_unique<ocp::QuadraticCost>(or_zero(spec.terminal.Q, n, n));
+  if (spec.terminal.x_ref.size() != 0) terminal_quadratic->set_state_reference(spec.terminal.x_ref);
+  terminal.set_smooth(std::move(terminal_quadratic));
+  if (spec.terminal.l1_x.size() != 0) add_terms(terminal, ocp::l1_states(spec.terminal.l1_x));
+  for (const AffineMaxTermSpec& term : spec.terminal.max_terms) {
+    terminal.add_max_term(affine_term(term, n, 0));
+  }
+
+  return ocp::Problem(spec.horizon, spec.x0,
+                      std::make_unique<ocp::LinearDynamics>(spec.A, spec.B, spec.c),
+                      std::move(stage), std::move(terminal));
+}
+
+}  // namespace tron::io
