@@ -7,7 +7,7 @@ CMAKE_FLAGS ?=
 PYTHON ?= /usr/bin/python3
 RESULTS ?= results
 
-.PHONY: all build deps test demo bench clean format
+.PHONY: all build deps test demo bench check-sanitize clean format
 
 all: build
 
@@ -28,6 +28,15 @@ demo: deps
 	$(MAKE) build
 	$(BUILD_DIR)/tron run all --out $(RESULTS)
 	@cat $(RESULTS)/summary.md
+
+# The whole C++ test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+SANITIZE_DIR ?= build-sanitize
+check-sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRON_SANITIZE=address,undefined \
+	  -DTRON_BUILD_BENCHMARKS=OFF -DTRON_BUILD_PYTHON=OFF -DPython3_EXECUTABLE=$(PYTHON)
+	cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
 
 bench: deps
 	$(MAKE) build
