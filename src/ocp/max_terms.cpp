@@ -51,9 +51,13 @@ void AffineMaxTerm::values(int,
                            const Eigen::Ref<const Eigen::VectorXd>& u,
                            Eigen::Ref<Eigen::VectorXd> g) const {
   TRON_ASSERT(g.size() == b_.size() && x.size() >= ax_.rows() && u.size() >= au_.rows());
-  g = b_;
-  if (ax_.rows() > 0) g.noalias() += ax_.transpose() * x.head(ax_.rows());
-  if (au_.rows() > 0) g.noalias() += au_.transpose() * u.head(au_.rows());
+  // Column dot products: K and the sizes are small, so no blocked kernel.
+  for (Eigen::Index j = 0; j < b_.size(); ++j) {
+    double v = b_[j];
+    if (ax_.rows() > 0) v += ax_.col(j).dot(x.head(ax_.rows()));
+    if (au_.rows() > 0) v += au_.col(j).dot(u.head(au_.rows()));
+    g[j] = v;
+  }
 }
 
 void AffineMaxTerm::jacobians(int t,

@@ -279,5 +279,38 @@ TEST(AutoDiff, GenericLambdasWork) {
   EXPECT_EQ(term->num_pieces(), 2);
 }
 
+// The time-varying barrier of docs/modeling.md: off at t = 0.
+struct BoxBarrier {
+  template <class S>
+  S operator()(int t, const Eigen::Matrix<S, 6, 1>& x, const Eigen::Matrix<S, 3, 1>&) const {
+    using std::exp;
+    if (t == 0) return S(0.0);
+    S b(0.0);
+    for (int i = 0; i < 3; ++i) b += exp(-(x[i] + 3.0)) + exp(-(3.0 - x[i]));
+    return b;
+  }
+};
+
+TEST(AutoDiffSmoothCost, TimeVaryingBarrierOfTheGuide) {
+  const AutoDiffSmoothCost<BoxBarrier, 6, 3> cost;
+  const Eigen::VectorXd x = random_vector(6, 3), u = random_vector(3, 4);
+  EXPECT_EQ(cost.value(0, x, u), 0.0);
+  double expected = 0.0;
+  for (int i = 0; i < 3; ++i) expected += std::exp(-(x[i] + 3.0)) + std::exp(-(3.0 - x[i]));
+  EXPECT_NEAR(cost.value(5, x, u), expected, 1e-14);
+  Eigen::VectorXd lx = Eigen::VectorXd::Zero(6), lu = Eigen::VectorXd::Zero(3);
+  Eigen::MatrixXd lxx = Eigen::MatrixXd::Zero(6, 6), lux = Eigen::MatrixXd::Zero(3, 6);
+  Eigen::MatrixXd luu = Eigen::MatrixXd::Zero(3, 3);
+  cost.add_derivatives(5, x, u, lx, lu, lxx, lux, luu);
+  for (int i = 0; i < 3; ++i) {
+    const double second = std::exp(-(x[i] + 3.0)) + std::exp(-(3.0 - x[i]));
+    EXPECT_NEAR(lxx(i, i), second, 1e-14);
+    EXPECT_NEAR(lx[i], -std::exp(-(x[i] + 3.0)) + std::exp(-(3.0 - x[i])), 1e-14);
+  }
+  EXPECT_EQ(lxx.bottomRightCorner(3, 3), Eigen::MatrixXd::Zero(3, 3));
+  EXPECT_EQ(lu, Eigen::VectorXd::Zero(3));
+  EXPECT_EQ(lux, Eigen::MatrixXd::Zero(3, 6));
+}
+
 }  // namespace
 }  // namespace tron::ocp
