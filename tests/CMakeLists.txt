@@ -26,6 +26,7 @@ tron_layer_tests(solvers tron)
 tron_layer_tests(io tron tron_io)
 tron_layer_tests(experiments tron tron_experiments)
 tron_layer_tests(apps tron tron_io)
+tron_layer_tests(robustness tron tron_io tron_experiments)
 
 # Layering: no header or source may include from a layer above it.
 add_test(NAME layering.include_arrows_point_down
