@@ -4,6 +4,7 @@
 #include "tron/solvers/active_piece_objective.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace tron::solvers {
 namespace {
@@ -16,6 +17,7 @@ int largest_piece_count(const ocp::Problem& problem) {
 
 ActivePieceObjective::ActivePieceObjective(const ocp::Problem& problem)
     : problem_(&problem),
+      table_(problem),
       g_(largest_piece_count(problem)),
       w_(largest_piece_count(problem)),
       gx_(problem.state_dim(), largest_piece_count(problem)),
@@ -28,10 +30,21 @@ double ActivePieceObjective::value(int t,
   const ocp::Cost& cost = t < problem_->horizon() ? problem_->stage_cost()
                                                   : problem_->terminal_cost();
   double total = cost.smooth() != nullptr ? cost.smooth()->value(t, x, u) : 0.0;
+  const int m = static_cast<int>(u.size());
   for (int i = 0; i < cost.num_max_terms(); ++i) {
-    const ocp::MaxTerm& term = cost.max_term(i);
-    auto g = g_.head(term.num_pieces());
-    term.values(t, x, u, g);
+    const detail::TermEntry& e = table_.entry(t, i);
+    if (e.kind == detail::TermKind::kControlAbs) {
+      total += std::abs(e.a * u[e.index]);
+      continue;
+    }
+    auto g = g_.head(e.pieces);
+    if (e.kind == detail::TermKind::kAffine) {
+      g = table_.b(e, m);
+      g.noalias() += table_.gx(e).transpose() * x;
+      if (m > 0) g.noalias() += table_.gu(e, m).transpose() * u;
+    } else {
+      cost.max_term(i).values(t, x, u, g);
+    }
     total += g.maxCoeff();
   }
   return total;
@@ -56,17 +69,32 @@ double ActivePieceObjective::derivatives(int t,
   if (cost.smooth() != nullptr) total = cost.smooth()->add_derivatives(t, x, u, lx, lu, lxx, lux, luu);
   const int m = static_cast<int>(u.size());
   for (int i = 0; i < cost.num_max_terms(); ++i) {
+    const detail::TermEntry& e = table_.entry(t, i);
+    if (e.kind == detail::TermKind::kControlAbs) {
+      const double v = e.a * u[e.index];
+      total += std::abs(v);
+      lu[e.index] += v >= 0.0 ? e.a : -e.a;  // first maximiser on ties
+      continue;
+    }
     const ocp::MaxTerm& term = cost.max_term(i);
-    const int k = term.num_pieces();
+    const int k = e.pieces;
     auto g = g_.head(k);
     auto gx = gx_.leftCols(k);
     auto gu = gu_.topLeftCorner(m, k);
-    term.jacobians(t, x, u, g, gx, gu);
+    if (e.kind == detail::TermKind::kAffine) {
+      gx = table_.gx(e);
+      gu = table_.gu(e, m);
+      g = table_.b(e, m);
+      g.noalias() += gx.transpose() * x;
+      if (m > 0) g.noalias() += gu.transpose() * u;
+    } else {
+      term.jacobians(t, x, u, g, gx, gu);
+    }
     Eigen::Index active = 0;
     total += g.maxCoeff(&active);  // first maximiser on ties
     lx += gx.col(active);
     lu += gu.col(active);
-    if (!term.is_affine()) {
+    if (e.kind == detail::TermKind::kGeneral && !term.is_affine()) {
       auto w = w_.head(k);
       w.setZero();
       w[active] = 1.0;

@@ -52,11 +52,25 @@ void throw_if_invalid(const IlqrOptions& options) {
   if (!errors.empty()) throw std::invalid_argument(errors);
 }
 
-std::unique_ptr<IlqrWorkspace> make_workspace(const ocp::Problem& problem,
-                                              const IlqrOptions& options) {
+}  // namespace
+
+std::unique_ptr<IlqrWorkspace> make_ilqr_workspace(const ocp::Problem& problem,
+                                                   const IlqrOptions& options) {
+  // Fixed-size code for the sizes of the paper's tasks (satellite and needle 6x3, robot 3x2)
+  // and a few small ones; everything else runs the same code with dynamic sizes.
+  const int n = problem.state_dim(), m = problem.control_dim();
+  if (n == 6 && m == 3) return std::make_unique<IlqrWorkspaceT<6, 3>>(problem, options);
+  if (n == 3 && m == 2) return std::make_unique<IlqrWorkspaceT<3, 2>>(problem, options);
+  if (n == 4 && m == 2) return std::make_unique<IlqrWorkspaceT<4, 2>>(problem, options);
+  if (n == 2 && m == 1) return std::make_unique<IlqrWorkspaceT<2, 1>>(problem, options);
   return std::make_unique<IlqrWorkspaceT<Eigen::Dynamic, Eigen::Dynamic>>(problem, options);
 }
 
+namespace {
+std::unique_ptr<IlqrWorkspace> make_workspace(const ocp::Problem& problem,
+                                              const IlqrOptions& options) {
+  return make_ilqr_workspace(problem, options);
+}
 }  // namespace
 
 Ilqr::Ilqr(const ocp::Problem& problem, Options options)

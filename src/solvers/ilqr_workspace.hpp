@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
@@ -61,6 +62,24 @@ class IlqrWorkspace {
                       double time_limit_s,
                       IlqrRecorder* recorder) = 0;
 
+  /// Derivatives of `objective` at (x, u) (x the rollout of u) and the inf-norm of the exact
+  /// gradient in u by the adjoint pass (NaN when anything is not finite).
+  virtual double gradient(StageObjective& objective,
+                          const ocp::ControlTrajectory& u,
+                          const ocp::StateTrajectory& x) = 0;
+
+  /// After gradient(): one unregularised Gauss-Newton step of unit length, which is the exact
+  /// minimiser when the objective is quadratic and the dynamics linear. False when some Quu is
+  /// not numerically positive definite ((min/max Cholesky pivot)^2 <= rcond). Otherwise
+  /// u_star, x_star hold the step's trajectory and *value the objective there.
+  virtual bool exact_step(StageObjective& objective,
+                          const ocp::ControlTrajectory& u,
+                          const ocp::StateTrajectory& x,
+                          double rcond,
+                          ocp::ControlTrajectory& u_star,
+                          ocp::StateTrajectory& x_star,
+                          double* value) = 0;
+
   IlqrCounters counters;
   double mu = 0.0;
   double setup_time_s = 0.0;
@@ -87,15 +106,15 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         T_(problem.horizon()),
         n_(problem.state_dim()),
         m_(problem.control_dim()),
-        fx_(T_, MatXX(n_, n_)),
-        fu_(T_, MatXU(n_, m_)),
-        lx_(T_ + 1, VecX(n_)),
-        lu_(T_, VecU(m_)),
-        lxx_(T_ + 1, MatXX(n_, n_)),
-        lux_(T_, MatUX(m_, n_)),
-        luu_(T_, MatUU(m_, m_)),
-        k_(T_, VecU(m_)),
-        K_(T_, MatUX(m_, n_)),
+        fx_(T_, MatXX::Zero(n_, n_)),
+        fu_(T_, MatXU::Zero(n_, m_)),
+        lx_(T_ + 1, VecX::Zero(n_)),
+        lu_(T_, VecU::Zero(m_)),
+        lxx_(T_ + 1, MatXX::Zero(n_, n_)),
+        lux_(T_, MatUX::Zero(m_, n_)),
+        luu_(T_, MatUU::Zero(m_, m_)),
+        k_(T_, VecU::Zero(m_)),
+        K_(T_, MatUX::Zero(m_, n_)),
         x_trial_(n_, T_ + 1),
         u_trial_(m_, T_),
         x_next_(n_),
@@ -111,6 +130,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         Qux_(m_, n_),
         Quu_(m_, m_),
         Quu_reg_(m_, m_),
+        Quu_inv_(m_, m_),
         VxxFx_(n_, n_),
         VxxFu_(n_, m_),
         QuuK_(m_, n_),
@@ -120,10 +140,24 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         p_next_(n_),
         grad_u_(m_),
         dx_(n_),
+        x_next_fixed_(n_),
         llt_(m_),
+        A_(n_, n_),
+        B_(n_, m_),
+        c_(n_),
         linear_(problem.dynamics().is_linear()) {
-    for (auto& K : K_) K.setZero();
-    for (auto& k : k_) k.setZero();
+    if (linear_) {
+      // x+ = A x + B u + c with A, B, c the same for every t (Dynamics::is_linear()).
+      const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n_), u0 = Eigen::VectorXd::Zero(m_);
+      Eigen::VectorXd c(n_);
+      Eigen::MatrixXd A(n_, n_), B(n_, m_);
+      problem.dynamics().linearize(0, x0, u0, c, A, B);
+      A_ = A;
+      B_ = B;
+      c_ = c;
+    }
+    Vx_.setZero();
+    Vxx_.setZero();
   }
 
   IlqrRun run(StageObjective& objective,
@@ -311,7 +345,40 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     return out;
   }
 
+  double gradient(StageObjective& objective,
+                  const ocp::ControlTrajectory& u,
+                  const ocp::StateTrajectory& x) override {
+    return derivatives(objective, u, x);
+  }
+
+  bool exact_step(StageObjective& objective,
+                  const ocp::ControlTrajectory& u,
+                  const ocp::StateTrajectory& x,
+                  double rcond,
+                  ocp::ControlTrajectory& u_star,
+                  ocp::StateTrajectory& x_star,
+                  double* value) override {
+    if (!backward(0.0, rcond)) return false;
+    *value = trial_rollout(objective, u, x, 1.0);
+    u_star = u_trial_;
+    x_star = x_trial_;
+    return true;
+  }
+
  private:
+  // x_out(:, t+1) = F_t(x(:, t), u(:, t)); fixed-size products for linear dynamics.
+  void step(const ocp::Dynamics& dynamics, int t, const Eigen::MatrixXd& x, const Eigen::MatrixXd& u,
+            Eigen::MatrixXd& x_out) {
+    if (linear_) {
+      x_next_fixed_.noalias() = A_ * x.col(t);
+      x_next_fixed_.noalias() += B_ * u.col(t);
+      x_next_fixed_ += c_;
+      x_out.col(t + 1) = x_next_fixed_;
+    } else {
+      dynamics.step(t, x.col(t), u.col(t), x_out.col(t + 1));
+    }
+  }
+
   // Rolls u out into x; returns the objective.
   double rollout_value(StageObjective& objective,
                        const ocp::ControlTrajectory& u,
@@ -321,7 +388,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     double J = 0.0;
     for (int t = 0; t < T_; ++t) {
       J += objective.value(t, x.col(t), u.col(t));
-      dynamics.step(t, x.col(t), u.col(t), x.col(t + 1));
+      step(dynamics, t, x, u, x);
     }
     return J + objective.value(T_, x.col(T_), no_u_);
   }
@@ -361,7 +428,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   }
 
   // Riccati-like backward pass with Quu + mu I; false when that is not positive definite.
-  bool backward(double mu_value) {
+  bool backward(double mu_value, double rcond = 0.0) {
     Vx_ = lx_[T_];
     Vxx_ = lxx_[T_];
     dV1_ = 0.0;
@@ -385,24 +452,43 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       Quu_reg_.diagonal().array() += mu_value;
       llt_.compute(Quu_reg_);
       if (llt_.info() != Eigen::Success) return false;
+      if (rcond > 0.0) {
+        const double ratio = llt_.matrixLLT().diagonal().minCoeff() /
+                             llt_.matrixLLT().diagonal().maxCoeff();
+        if (!(ratio * ratio > rcond)) return false;
+      }
       VecU& k = k_[t];
       MatUX& K = K_[t];
-      k = llt_.solve(Qu_);
-      k *= -1.0;
-      K = llt_.solve(Qux_);
-      K *= -1.0;
+      if constexpr (Nu != Eigen::Dynamic && Nu <= 4) {
+        // Closed-form inverse of the (positive definite, just checked) small Quu: much cheaper
+        // than Eigen's blocked triangular solves for a matrix right-hand side.
+        Quu_inv_.noalias() = Quu_reg_.inverse();
+        k.noalias() = -Quu_inv_ * Qu_;
+        K.noalias() = -Quu_inv_ * Qux_;
+      } else {
+        k = llt_.solve(Qu_);
+        k *= -1.0;
+        K = llt_.solve(Qux_);
+        K *= -1.0;
+      }
       Quu_k_.noalias() = Quu_ * k;
       dV1_ += k.dot(Qu_);
       dV2_ += 0.5 * k.dot(Quu_k_);
       Vx_ = Qx_;
-      Vx_.noalias() += K.transpose() * Quu_k_;
-      Vx_.noalias() += K.transpose() * Qu_;
-      Vx_.noalias() += Qux_.transpose() * k;
-      QuuK_.noalias() = Quu_ * K;
       Vxx_ = Qxx_;
-      Vxx_.noalias() += K.transpose() * QuuK_;
-      Vxx_.noalias() += K.transpose() * Qux_;
-      Vxx_.noalias() += Qux_.transpose() * K;
+      if (mu_value == 0.0) {
+        // K = -Quu^-1 Qux, k = -Quu^-1 Qu: the general update below reduces to this.
+        Vx_.noalias() += Qux_.transpose() * k;
+        Vxx_.noalias() += Qux_.transpose() * K;
+      } else {
+        Vx_.noalias() += K.transpose() * Quu_k_;
+        Vx_.noalias() += K.transpose() * Qu_;
+        Vx_.noalias() += Qux_.transpose() * k;
+        QuuK_.noalias() = Quu_ * K;
+        Vxx_.noalias() += K.transpose() * QuuK_;
+        Vxx_.noalias() += K.transpose() * Qux_;
+        Vxx_.noalias() += Qux_.transpose() * K;
+      }
       tmp_xx_ = Vxx_.transpose();
       Vxx_ += tmp_xx_;
       Vxx_ *= 0.5;
@@ -424,7 +510,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       u_trial_.col(t) = u.col(t) + alpha * k_[t];
       u_trial_.col(t).noalias() += K_[t] * dx_;
       J += objective.value(t, x_trial_.col(t), u_trial_.col(t));
-      dynamics.step(t, x_trial_.col(t), u_trial_.col(t), x_trial_.col(t + 1));
+      step(dynamics, t, x_trial_, u_trial_, x_trial_);
     }
     return J + objective.value(T_, x_trial_.col(T_), no_u_);
   }
@@ -482,7 +568,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   VecU Qu_;
   MatXX Qxx_;
   MatUX Qux_;
-  MatUU Quu_, Quu_reg_;
+  MatUU Quu_, Quu_reg_, Quu_inv_;
   MatXX VxxFx_;
   MatXU VxxFu_;
   MatUX QuuK_;
@@ -491,10 +577,18 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   VecX p_, p_next_;
   VecU grad_u_;
   VecX dx_;
+  VecX x_next_fixed_;
   Eigen::LLT<MatUU> llt_;
+  MatXX A_;
+  MatXU B_;
+  VecX c_;
   double dV1_ = 0.0, dV2_ = 0.0;
   bool linear_;
   bool linear_cached_ = false;
 };
+
+/// The workspace for the problem's sizes: fixed-size code for common (n, m), else dynamic.
+std::unique_ptr<IlqrWorkspace> make_ilqr_workspace(const ocp::Problem& problem,
+                                                   const IlqrOptions& options);
 
 }  // namespace tron::solvers

@@ -1,11 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
-// Stationarity, complementarity and the weak-duality lower bound of TRON's duals (one exact
-// Riccati pass on the Lagrangian's LQ problem); see include/tron/solvers/lq_certificate.hpp.
+// Stationarity, complementarity and the weak-duality lower bound of TRON's duals: the
+// Lagrangian f + sum theta g as a StageObjective, differentiated once; its gradient by the
+// adjoint pass and, on convex linear problems, its exact minimiser by one unregularised Riccati
+// pass (the iLQR workspace's backward pass with mu = 0).
 #include "tron/solvers/lq_certificate.hpp"
 
 #include <algorithm>
 #include <cmath>
+
+#include "ilqr_workspace.hpp"
+#include "tron/solvers/detail/term_table.hpp"
+#include "tron/solvers/stage_objective.hpp"
 
 namespace tron::solvers {
 namespace {
@@ -14,190 +20,190 @@ int largest_piece_count(const ocp::Problem& problem) {
   return std::max({1, problem.stage_cost().max_pieces(), problem.terminal_cost().max_pieces()});
 }
 
+// f + sum_ij theta_ij g_ij with fixed weights; accumulates the complementarity of its
+// derivative pass.
+class LagrangianObjective final : public StageObjective {
+ public:
+  explicit LagrangianObjective(const ocp::Problem& problem)
+      : problem_(&problem),
+        table_(problem),
+        theta_(ocp::DualWeights(problem).flat().size()),
+        g_(largest_piece_count(problem)),
+        gx_(problem.state_dim(), largest_piece_count(problem)),
+        gu_(problem.control_dim(), largest_piece_count(problem)) {
+    // Offsets of each (t, i) in the flat layout.
+    const ocp::DualWeights layout(problem);
+    for (int t = 0; t <= problem.horizon(); ++t) {
+      step_offset_.push_back(static_cast<int>(offsets_.size()));
+      for (int i = 0; i < layout.num_terms(t); ++i) {
+        offsets_.push_back(layout.log_theta(t, i).data() - layout.flat().data());
+      }
+    }
+  }
+
+  // Normalised weights theta = exp(log theta) per term.
+  void set_duals(const ocp::DualWeights& duals) {
+    theta_ = duals.flat();
+    for (int t = 0; t <= problem_->horizon(); ++t) {
+      for (int i = 0; i < duals.num_terms(t); ++i) {
+        auto theta = weights(t, i, duals.log_theta(t, i).size());
+        const double top = theta.maxCoeff();
+        theta = (theta.array() - top).exp().matrix();
+        theta /= theta.sum();
+      }
+    }
+  }
+
+  double complementarity = 0.0;
+
+  double value(int t,
+               const Eigen::Ref<const Eigen::VectorXd>& x,
+               const Eigen::Ref<const Eigen::VectorXd>& u) override {
+    const ocp::Cost& cost = t < problem_->horizon() ? problem_->stage_cost()
+                                                    : problem_->terminal_cost();
+    double total = cost.smooth() != nullptr ? cost.smooth()->value(t, x, u) : 0.0;
+    const int m = static_cast<int>(u.size());
+    for (int i = 0; i < cost.num_max_terms(); ++i) {
+      const detail::TermEntry& e = table_.entry(t, i);
+      const auto theta = weights(t, i, e.pieces);
+      if (e.kind == detail::TermKind::kControlAbs) {
+        total += e.a * u[e.index] * (theta[0] - theta[1]);
+        continue;
+      }
+      auto g = g_.head(e.pieces);
+      piece_values(cost, e, i, t, x, u, m, g);
+      total += theta.dot(g);
+    }
+    return total;
+  }
+
+  double derivatives(int t,
+                     const Eigen::Ref<const Eigen::VectorXd>& x,
+                     const Eigen::Ref<const Eigen::VectorXd>& u,
+                     Eigen::Ref<Eigen::VectorXd> lx,
+                     Eigen::Ref<Eigen::VectorXd> lu,
+                     Eigen::Ref<Eigen::MatrixXd> lxx,
+                     Eigen::Ref<Eigen::MatrixXd> lux,
+                     Eigen::Ref<Eigen::MatrixXd> luu) override {
+    const ocp::Cost& cost = t < problem_->horizon() ? problem_->stage_cost()
+                                                    : problem_->terminal_cost();
+    const int m = static_cast<int>(u.size());
+    lx.setZero();
+    lu.setZero();
+    lxx.setZero();
+    lux.setZero();
+    luu.setZero();
+    double total = 0.0;
+    if (cost.smooth() != nullptr) total = cost.smooth()->add_derivatives(t, x, u, lx, lu, lxx, lux, luu);
+    for (int i = 0; i < cost.num_max_terms(); ++i) {
+      const detail::TermEntry& e = table_.entry(t, i);
+      const auto theta = weights(t, i, e.pieces);
+      if (e.kind == detail::TermKind::kControlAbs) {
+        const double v = e.a * u[e.index];
+        total += v * (theta[0] - theta[1]);
+        lu[e.index] += e.a * (theta[0] - theta[1]);
+        complementarity += 2.0 * std::abs(v) * (v >= 0.0 ? theta[1] : theta[0]);
+        continue;
+      }
+      const int k = e.pieces;
+      auto g = g_.head(k);
+      auto gx = gx_.leftCols(k);
+      auto gu = gu_.topLeftCorner(m, k);
+      piece_jacobians(cost, e, i, t, x, u, m, g, gx, gu);
+      total += theta.dot(g);
+      lx.noalias() += gx * theta;
+      if (m > 0) lu.noalias() += gu * theta;
+      const ocp::MaxTerm& term = cost.max_term(i);
+      if (e.kind == detail::TermKind::kGeneral && !term.is_affine()) {
+        term.add_weighted_hessians(t, x, u, theta, lxx, lux, luu);
+      }
+      const double top = g.maxCoeff();
+      for (int j = 0; j < k; ++j) complementarity += theta[j] * (top - g[j]);
+    }
+    return total;
+  }
+
+ private:
+  Eigen::Ref<Eigen::VectorXd> weights(int t, int i, Eigen::Index k) {
+    return theta_.segment(offsets_[step_offset_[t] + i], k);
+  }
+
+  template <class G>
+  void piece_values(const ocp::Cost& cost, const detail::TermEntry& e, int i, int t,
+                    const Eigen::Ref<const Eigen::VectorXd>& x,
+                    const Eigen::Ref<const Eigen::VectorXd>& u, int m, G& g) {
+    if (e.kind == detail::TermKind::kAffine) {
+      g = table_.b(e, m);
+      g.noalias() += table_.gx(e).transpose() * x;
+      if (m > 0) g.noalias() += table_.gu(e, m).transpose() * u;
+    } else {
+      cost.max_term(i).values(t, x, u, g);
+    }
+  }
+
+  template <class G, class GX, class GU>
+  void piece_jacobians(const ocp::Cost& cost, const detail::TermEntry& e, int i, int t,
+                       const Eigen::Ref<const Eigen::VectorXd>& x,
+                       const Eigen::Ref<const Eigen::VectorXd>& u, int m, G& g, GX& gx, GU& gu) {
+    if (e.kind == detail::TermKind::kAffine) {
+      piece_values(cost, e, i, t, x, u, m, g);
+      gx = table_.gx(e);
+      gu = table_.gu(e, m);
+    } else {
+      cost.max_term(i).jacobians(t, x, u, g, gx, gu);
+    }
+  }
+
+  const ocp::Problem* problem_;
+  detail::TermTable table_;
+  Eigen::VectorXd theta_;
+  std::vector<Eigen::Index> offsets_;
+  std::vector<int> step_offset_;
+  Eigen::VectorXd g_;
+  Eigen::MatrixXd gx_, gu_;
+};
+
 }  // namespace
 
+struct LqCertificate::Impl {
+  explicit Impl(const ocp::Problem& problem)
+      : lagrangian(problem),
+        workspace(make_ilqr_workspace(problem, IlqrOptions{})),
+        u_star(problem.control_dim(), problem.horizon()),
+        x_star(problem.state_dim(), problem.horizon() + 1) {}
+  LagrangianObjective lagrangian;
+  std::unique_ptr<IlqrWorkspace> workspace;
+  ocp::ControlTrajectory u_star;
+  ocp::StateTrajectory x_star;
+};
+
 LqCertificate::LqCertificate(const ocp::Problem& problem)
-    : problem_(&problem),
-      can_bound_(problem.is_convex_linear()),
-      T_(problem.horizon()),
-      n_(problem.state_dim()),
-      m_(problem.control_dim()),
-      fx_(T_, Eigen::MatrixXd(n_, n_)),
-      fu_(T_, Eigen::MatrixXd(n_, m_)),
-      lxx_(T_ + 1, Eigen::MatrixXd(n_, n_)),
-      lux_(T_, Eigen::MatrixXd(m_, n_)),
-      luu_(T_, Eigen::MatrixXd(m_, m_)),
-      lx_(T_ + 1, Eigen::VectorXd(n_)),
-      lu_(T_, Eigen::VectorXd(m_)),
-      k_(T_, Eigen::VectorXd(m_)),
-      K_(T_, Eigen::MatrixXd(m_, n_)),
-      g_(largest_piece_count(problem)),
-      theta_(largest_piece_count(problem)),
-      gx_(n_, largest_piece_count(problem)),
-      gu_(m_, largest_piece_count(problem)),
-      x_next_(n_),
-      no_u_(0),
-      no_lu_(0),
-      no_lux_(0, n_),
-      no_luu_(0, 0),
-      p_(n_),
-      p_next_(n_),
-      grad_u_(m_),
-      dx_(n_),
-      Vx_(n_),
-      Qx_(n_),
-      Qu_(m_),
-      Vxx_(n_, n_),
-      Qxx_(n_, n_),
-      Qux_(m_, n_),
-      Quu_(m_, m_),
-      VxxFx_(n_, n_),
-      VxxFu_(n_, m_),
-      tmp_(n_, n_),
-      llt_(m_),
-      u_star_(m_, T_),
-      x_star_(n_, T_ + 1) {}
+    : can_bound_(problem.is_convex_linear()), impl_(std::make_unique<Impl>(problem)) {}
+LqCertificate::~LqCertificate() = default;
+LqCertificate::LqCertificate(LqCertificate&&) noexcept = default;
+LqCertificate& LqCertificate::operator=(LqCertificate&&) noexcept = default;
+
+const ocp::ControlTrajectory& LqCertificate::minimiser_controls() const { return impl_->u_star; }
+const ocp::StateTrajectory& LqCertificate::minimiser_states() const { return impl_->x_star; }
 
 DualCheck LqCertificate::evaluate(const ocp::DualWeights& duals,
                                   const ocp::StateTrajectory& x,
                                   const ocp::ControlTrajectory& u,
                                   bool bound) {
   DualCheck out;
-  const ocp::Dynamics& dynamics = problem_->dynamics();
-  double complementarity = 0.0;
-  // Derivatives of the Lagrangian f + sum theta g at (x, u): exact LQ data when convex linear.
-  for (int t = 0; t <= T_; ++t) {
-    const bool terminal = t == T_;
-    const ocp::Cost& cost = terminal ? problem_->terminal_cost() : problem_->stage_cost();
-    const auto xt = x.col(t);
-    const Eigen::Ref<const Eigen::VectorXd> ut = terminal ? Eigen::Ref<const Eigen::VectorXd>(no_u_)
-                                                          : Eigen::Ref<const Eigen::VectorXd>(u.col(t));
-    Eigen::Ref<Eigen::VectorXd> lu = terminal ? Eigen::Ref<Eigen::VectorXd>(no_lu_)
-                                              : Eigen::Ref<Eigen::VectorXd>(lu_[t]);
-    Eigen::Ref<Eigen::MatrixXd> lux = terminal ? Eigen::Ref<Eigen::MatrixXd>(no_lux_)
-                                               : Eigen::Ref<Eigen::MatrixXd>(lux_[t]);
-    Eigen::Ref<Eigen::MatrixXd> luu = terminal ? Eigen::Ref<Eigen::MatrixXd>(no_luu_)
-                                               : Eigen::Ref<Eigen::MatrixXd>(luu_[t]);
-    if (!terminal) dynamics.linearize(t, xt, ut, x_next_, fx_[t], fu_[t]);
-    lx_[t].setZero();
-    lu.setZero();
-    lxx_[t].setZero();
-    lux.setZero();
-    luu.setZero();
-    if (cost.smooth() != nullptr) cost.smooth()->add_derivatives(t, xt, ut, lx_[t], lu, lxx_[t], lux, luu);
-    const int mt = static_cast<int>(ut.size());
-    for (int i = 0; i < cost.num_max_terms(); ++i) {
-      const ocp::MaxTerm& term = cost.max_term(i);
-      const int k = term.num_pieces();
-      auto g = g_.head(k);
-      auto theta = theta_.head(k);
-      auto gx = gx_.leftCols(k);
-      auto gu = gu_.topLeftCorner(mt, k);
-      term.jacobians(t, xt, ut, g, gx, gu);
-      const auto log_theta = duals.log_theta(t, i);
-      theta = (log_theta.array() - log_theta.maxCoeff()).exp().matrix();
-      theta /= theta.sum();
-      lx_[t].noalias() += gx * theta;
-      if (mt > 0) lu.noalias() += gu * theta;
-      if (!term.is_affine()) term.add_weighted_hessians(t, xt, ut, theta, lxx_[t], lux, luu);
-      const double top = g.maxCoeff();
-      for (int j = 0; j < k; ++j) complementarity += theta[j] * (top - g[j]);
-    }
-  }
-  // Adjoint pass: the gradient of the Lagrangian in u through the dynamics.
-  double gnorm = 0.0;
-  bool finite = true;
-  p_ = lx_[T_];
-  for (int t = T_ - 1; t >= 0; --t) {
-    grad_u_ = lu_[t];
-    grad_u_.noalias() += fu_[t].transpose() * p_;
-    finite = finite && grad_u_.allFinite();
-    if (finite) gnorm = std::max(gnorm, grad_u_.cwiseAbs().maxCoeff());
-    p_next_ = lx_[t];
-    p_next_.noalias() += fx_[t].transpose() * p_;
-    p_.swap(p_next_);
-  }
-  out.gradient_norm = finite ? gnorm : std::numeric_limits<double>::quiet_NaN();
-  out.complementarity = complementarity;
-  if (!bound || !can_bound_) return out;
-
-  out.strictly_convex = riccati();
-  if (!out.strictly_convex) {
-    out.lower_bound = -std::numeric_limits<double>::infinity();
-    return out;
-  }
-  // The minimiser u* = u + k + K (x* - x), rolled out exactly, and the Lagrangian there.
-  x_star_.col(0) = problem_->x0();
+  Impl& s = *impl_;
+  s.lagrangian.set_duals(duals);
+  s.lagrangian.complementarity = 0.0;
+  out.gradient_norm = s.workspace->gradient(s.lagrangian, u, x);
+  out.complementarity = s.lagrangian.complementarity;
+  if (!bound || !can_bound_ || !std::isfinite(out.gradient_norm)) return out;
   double value = 0.0;
-  for (int t = 0; t < T_; ++t) {
-    dx_ = x_star_.col(t) - x.col(t);
-    u_star_.col(t) = u.col(t) + k_[t];
-    u_star_.col(t).noalias() += K_[t] * dx_;
-    value += lagrangian_stage(problem_->stage_cost(), duals, t, x_star_.col(t), u_star_.col(t));
-    dynamics.step(t, x_star_.col(t), u_star_.col(t), x_star_.col(t + 1));
-  }
-  value += lagrangian_stage(problem_->terminal_cost(), duals, T_, x_star_.col(T_), no_u_);
-  out.lower_bound = std::isfinite(value) ? value : -std::numeric_limits<double>::infinity();
+  out.strictly_convex =
+      s.workspace->exact_step(s.lagrangian, u, x, rcond_threshold_, s.u_star, s.x_star, &value);
+  out.lower_bound = out.strictly_convex && std::isfinite(value)
+                        ? value
+                        : -std::numeric_limits<double>::infinity();
   return out;
-}
-
-double LqCertificate::lagrangian_stage(const ocp::Cost& cost,
-                                       const ocp::DualWeights& duals,
-                                       int t,
-                                       const Eigen::Ref<const Eigen::VectorXd>& x,
-                                       const Eigen::Ref<const Eigen::VectorXd>& u) {
-  double value = cost.smooth() != nullptr ? cost.smooth()->value(t, x, u) : 0.0;
-  for (int i = 0; i < cost.num_max_terms(); ++i) {
-    const ocp::MaxTerm& term = cost.max_term(i);
-    const int k = term.num_pieces();
-    auto g = g_.head(k);
-    auto theta = theta_.head(k);
-    term.values(t, x, u, g);
-    const auto log_theta = duals.log_theta(t, i);
-    theta = (log_theta.array() - log_theta.maxCoeff()).exp().matrix();
-    theta /= theta.sum();
-    value += theta.dot(g);
-  }
-  return value;
-}
-
-// Exact Riccati pass (no regularisation) on the LQ data in lx_ ... luu_, fx_, fu_.
-bool LqCertificate::riccati() {
-  Vx_ = lx_[T_];
-  Vxx_ = lxx_[T_];
-  for (int t = T_ - 1; t >= 0; --t) {
-    Qx_ = lx_[t];
-    Qx_.noalias() += fx_[t].transpose() * Vx_;
-    Qu_ = lu_[t];
-    Qu_.noalias() += fu_[t].transpose() * Vx_;
-    VxxFx_.noalias() = Vxx_ * fx_[t];
-    VxxFu_.noalias() = Vxx_ * fu_[t];
-    Qxx_ = lxx_[t];
-    Qxx_.noalias() += fx_[t].transpose() * VxxFx_;
-    Qux_ = lux_[t];
-    Qux_.noalias() += fu_[t].transpose() * VxxFx_;
-    Quu_ = luu_[t];
-    Quu_.noalias() += fu_[t].transpose() * VxxFu_;
-    llt_.compute(Quu_);
-    if (llt_.info() != Eigen::Success) return false;
-    // Pivot ratio of the Cholesky factor: a cheap, allocation-free proxy of 1 / cond(Quu).
-    const double pivot_ratio = llt_.matrixLLT().diagonal().minCoeff() /
-                               llt_.matrixLLT().diagonal().maxCoeff();
-    if (!(pivot_ratio * pivot_ratio > rcond_threshold_)) return false;
-    k_[t] = llt_.solve(Qu_);
-    k_[t] *= -1.0;
-    K_[t] = llt_.solve(Qux_);
-    K_[t] *= -1.0;
-    // V = Q minimised over du: Vx = Qx + Qux' k, Vxx = Qxx + Qux' K (exact at the minimiser).
-    Vx_ = Qx_;
-    Vx_.noalias() += Qux_.transpose() * k_[t];
-    Vxx_ = Qxx_;
-    Vxx_.noalias() += Qux_.transpose() * K_[t];
-    tmp_ = Vxx_.transpose();
-    Vxx_ += tmp_;
-    Vxx_ *= 0.5;
-  }
-  return true;
 }
 
 }  // namespace tron::solvers

@@ -13,7 +13,7 @@
 #include <limits>
 #include <vector>
 
-#include "solvers/test_models.hpp"
+#include "test_models.hpp"
 
 namespace tron::solvers::test {
 

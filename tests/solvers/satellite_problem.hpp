@@ -76,7 +76,7 @@ inline ocp::Problem satellite_problem() {
 
 }  // namespace tron::solvers::test
 
-#include "solvers/test_models.hpp"
+#include "test_models.hpp"
 
 namespace tron::solvers::test {
 

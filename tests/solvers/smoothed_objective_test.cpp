@@ -22,6 +22,10 @@ ocp::Problem curved_problem() {
   stage.set_smooth(std::make_unique<test::TestQuadratic>(H, Eigen::VectorXd::Constant(n + m, 0.1)));
   stage.add_max_term(std::make_unique<test::TestQuadraticMax>(Eigen::Vector2d(0.1, -0.2), 0.8, 1.5, m, true));
   stage.add_max_term(test::abs_control(n, m, 1, 0.7));
+  Eigen::MatrixXd Ax(n, 3), Au(m, 3);
+  Ax << 0.5, -0.3, 0.1, 0.2, 0.4, -0.6, -0.1, 0.3, 0.2;
+  Au << 0.7, -0.2, 0.1, -0.4, 0.3, 0.5;
+  stage.add_max_term(std::make_unique<test::TestAffineMax>(Ax, Au, Eigen::Vector3d(0.1, -0.2, 0.05)));
   terminal.add_max_term(std::make_unique<test::TestQuadraticMax>(Eigen::Vector2d(0.0, 0.3), 0.5, 2.0, 0));
   return ocp::Problem(4, Eigen::Vector3d::Zero(), std::make_unique<test::TestUnicycle>(0.1),
                       std::move(stage), std::move(terminal));
@@ -89,7 +93,7 @@ TEST(SmoothedObjective, TendsToTheTrueObjectiveAsEtaShrinks) {
   for (double eta : {1e-2, 1e-5, 1e-9}) {
     SmoothedObjective objective(problem, duals, eta);
     // |smoothed - max| <= eta * log(K) for uniform duals.
-    EXPECT_NEAR(objective.value(1, x, u), truth.value(1, x, u), eta * std::log(3.0) * 2 + 1e-14);
+    EXPECT_NEAR(objective.value(1, x, u), truth.value(1, x, u), eta * std::log(3.0) * 3 + 1e-14);
   }
   EXPECT_THROW(SmoothedObjective(problem, duals, 0.0), std::invalid_argument);
 }

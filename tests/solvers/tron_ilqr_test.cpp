@@ -90,7 +90,7 @@ TEST(TronIlqr, DefaultsCertifyTheOptimumOfRandomConvexProblems) {
       EXPECT_EQ(r.history.size(), static_cast<std::size_t>(r.iterations) + 1);
       EXPECT_GE(r.inner_iterations, r.iterations);
       EXPECT_EQ(r.duals.flat().size(), ocp::DualWeights(problem).flat().size());
-      EXPECT_DOUBLE_EQ(r.objective, problem.objective(r.u));
+      EXPECT_NEAR(r.objective, problem.objective(r.u), 1e-12 * scale);  // an independent rollout
     }
   }
   EXPECT_EQ(problems, 12);

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "tron/ocp/problem.hpp"
+#include "tron/solvers/detail/term_table.hpp"
 #include "tron/solvers/stage_objective.hpp"
 
 namespace tron::solvers {
@@ -37,6 +38,7 @@ class ActivePieceObjective final : public StageObjective {
 
  private:
   const ocp::Problem* problem_;
+  detail::TermTable table_;
   Eigen::VectorXd g_;       // piece values (K_max)
   Eigen::VectorXd w_;       // one-hot weights (K_max)
   Eigen::MatrixXd gx_;      // n x K_max

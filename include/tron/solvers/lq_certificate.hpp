@@ -10,10 +10,8 @@
 //    Lagrangian evaluated at the rolled-out minimiser.
 #pragma once
 
-#include <Eigen/Cholesky>
-#include <Eigen/Core>
 #include <limits>
-#include <vector>
+#include <memory>
 
 #include "tron/ocp/dual_weights.hpp"
 #include "tron/ocp/problem.hpp"
@@ -39,51 +37,33 @@ struct DualCheck {
 class LqCertificate {
  public:
   explicit LqCertificate(const ocp::Problem& problem);
+  ~LqCertificate();
+  LqCertificate(LqCertificate&&) noexcept;
+  LqCertificate& operator=(LqCertificate&&) noexcept;
 
   /// True when lower bounds are available (Problem::is_convex_linear()).
   bool can_bound() const { return can_bound_; }
 
-  /// At (x, u) (x the rollout of u) with duals `duals` (log-weights, normalised): the
-  /// stationarity numbers and, when `bound` and can_bound(), the lower bound.
+  /// At (x, u) (x the rollout of u) with duals `duals` (log-weights): the stationarity
+  /// numbers and, when `bound` and can_bound(), the lower bound.
   DualCheck evaluate(const ocp::DualWeights& duals,
                      const ocp::StateTrajectory& x,
                      const ocp::ControlTrajectory& u,
                      bool bound);
 
   /// Minimiser of the last bound's LQ problem (m x T) and its states (n x (T+1)).
-  const ocp::ControlTrajectory& minimiser_controls() const { return u_star_; }
-  const ocp::StateTrajectory& minimiser_states() const { return x_star_; }
+  const ocp::ControlTrajectory& minimiser_controls() const;
+  const ocp::StateTrajectory& minimiser_states() const;
 
   /// Quu of the Riccati pass counts as strictly convex when (min/max Cholesky pivot)^2, an
   /// estimate of its reciprocal condition number, exceeds this (default 1e-13).
   void set_rcond_threshold(double threshold) { rcond_threshold_ = threshold; }
 
  private:
-  double lagrangian_stage(const ocp::Cost& cost,
-                          const ocp::DualWeights& duals,
-                          int t,
-                          const Eigen::Ref<const Eigen::VectorXd>& x,
-                          const Eigen::Ref<const Eigen::VectorXd>& u);
-  bool riccati();
-
-  const ocp::Problem* problem_;
+  struct Impl;
   bool can_bound_;
-  int T_, n_, m_;
   double rcond_threshold_ = 1e-13;
-  std::vector<Eigen::MatrixXd> fx_, fu_, lxx_, lux_, luu_;
-  std::vector<Eigen::VectorXd> lx_, lu_;
-  std::vector<Eigen::VectorXd> k_;
-  std::vector<Eigen::MatrixXd> K_;
-  Eigen::VectorXd g_, theta_;
-  Eigen::MatrixXd gx_, gu_;
-  Eigen::VectorXd x_next_, no_u_, no_lu_;
-  Eigen::MatrixXd no_lux_, no_luu_;
-  Eigen::VectorXd p_, p_next_, grad_u_, dx_;
-  Eigen::VectorXd Vx_, Qx_, Qu_;
-  Eigen::MatrixXd Vxx_, Qxx_, Qux_, Quu_, VxxFx_, VxxFu_, tmp_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
-  ocp::ControlTrajectory u_star_;
-  ocp::StateTrajectory x_star_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace tron::solvers

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "tron/ocp/dual_weights.hpp"
+#include "tron/solvers/detail/term_table.hpp"
 #include "tron/ocp/problem.hpp"
 #include "tron/solvers/stage_objective.hpp"
 
@@ -42,6 +43,7 @@ class SmoothedObjective final : public StageObjective {
 
  private:
   const ocp::Problem* problem_;
+  detail::TermTable table_;
   const ocp::DualWeights* duals_;
   double eta_;
   int n_, m_;
