@@ -1,13 +1,227 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
-// `tron solve`: placeholder until the linear problem format lands.
+// `tron solve PROBLEM.json`: reads a problem of the linear format (docs/problem-format.md),
+// solves it from zero controls with TRON-iLQR (default) or iLQR, prints the iteration log and a
+// brief report, and writes the result file (docs/cli.md). Bad input exits with code 2 before
+// anything is written.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <string>
+
 #include "commands.hpp"
+#include "tron/io/linear_problem.hpp"
+#include "tron/io/result_json.hpp"
+#include "tron/ocp/problem.hpp"
+#include "tron/solvers/ilqr.hpp"
+#include "tron/solvers/trajectory_result.hpp"
+#include "tron/solvers/tron_ilqr.hpp"
 
 namespace tron::apps {
+namespace {
+
+constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+
+/// What the user asked for; NaN / 0 mark options left at the solver's default.
+struct SolveSettings {
+  std::string problem_path;
+  std::string solver = "tron";
+  std::string out_path;
+  int max_iterations = 0;
+  double tolerance = kUnset;
+  double eta = kUnset;
+  double eta_decrease = kUnset;
+  double eta_min = kUnset;
+  double time_limit_s = kUnset;
+  int verbosity = 1;
+  bool quiet = false;
+};
+
+using SolverRun = solvers::TrajectoryResult (*)(const ocp::Problem&,
+                                                const SolveSettings&,
+                                                std::ostream* log);
+
+/// One solver of `--solver`. To add one (e.g. ADMM): write its run function below and fill in
+/// its entry's `run`; an entry with a null `run` is listed but exits with code 2.
+struct SolverEntry {
+  const char* name;
+  const char* unavailable_reason;  ///< why `run` is null, else nullptr
+  SolverRun run;
+};
+
+void reject_tron_only_options(const SolveSettings& s, const char* solver) {
+  for (const auto& [value, flag] : {std::pair{s.eta, "--eta"},
+                                    std::pair{s.eta_decrease, "--eta-decrease"},
+                                    std::pair{s.eta_min, "--eta-min"}}) {
+    if (!std::isnan(value)) {
+      throw UsageError(std::string(flag) + " applies to --solver tron only, not " + solver);
+    }
+  }
+}
+
+solvers::TrajectoryResult run_tron(const ocp::Problem& problem,
+                                   const SolveSettings& s,
+                                   std::ostream* log) {
+  solvers::TronIlqrOptions options;
+  if (s.max_iterations > 0) options.max_iterations = s.max_iterations;
+  if (!std::isnan(s.tolerance)) {
+    options.gap_tolerance = s.tolerance;
+    options.stationarity_tolerance = s.tolerance;
+  }
+  if (!std::isnan(s.eta)) {
+    options.eta_initial = s.eta;
+    // A small --eta alone should not clash with the default floor of the schedule.
+    if (std::isnan(s.eta_min)) options.eta_min = std::min(options.eta_min, s.eta);
+  }
+  if (!std::isnan(s.eta_decrease)) options.eta_decrease = s.eta_decrease;
+  if (!std::isnan(s.eta_min)) options.eta_min = s.eta_min;
+  if (!std::isnan(s.time_limit_s)) options.time_limit_s = s.time_limit_s;
+  options.log = log;
+  options.verbosity = s.verbosity;
+  solvers::TronIlqr solver(problem, options);
+  const ocp::ControlTrajectory u0 =
+      ocp::ControlTrajectory::Zero(problem.control_dim(), problem.horizon());
+  return solver.solve(u0);
+}
+
+solvers::TrajectoryResult run_ilqr(const ocp::Problem& problem,
+                                   const SolveSettings& s,
+                                   std::ostream* log) {
+  reject_tron_only_options(s, "ilqr");
+  solvers::IlqrOptions options;
+  if (s.max_iterations > 0) options.max_iterations = s.max_iterations;
+  if (!std::isnan(s.tolerance)) options.gradient_tolerance = s.tolerance;
+  if (!std::isnan(s.time_limit_s)) options.time_limit_s = s.time_limit_s;
+  options.log = log;
+  options.verbosity = s.verbosity;
+  solvers::Ilqr solver(problem, options);
+  const ocp::ControlTrajectory u0 =
+      ocp::ControlTrajectory::Zero(problem.control_dim(), problem.horizon());
+  return solver.solve(u0);
+}
+
+constexpr SolverEntry kSolvers[] = {
+    {"tron", nullptr, &run_tron},
+    {"ilqr", nullptr, &run_ilqr},
+    {"admm", "the ADMM solver is not available in this build yet", nullptr},
+};
+
+const SolverEntry& find_solver(const std::string& name) {
+  for (const SolverEntry& entry : kSolvers) {
+    if (name == entry.name) return entry;
+  }
+  throw UsageError("--solver " + name + ": unknown solver");  // CLI11 checks first
+}
+
+// Fails early (before solving) when the result could not be written at all.
+void check_output_path(const std::string& path) {
+  if (path.empty()) throw UsageError("--out: empty file name");
+  const auto slash = path.find_last_of('/');
+  if (slash + 1 == path.size()) throw UsageError("--out " + path + ": not a file name");
+  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash == 0 ? 1 : slash);
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    throw UsageError("--out " + path + ": directory " + dir + " does not exist or is not writable");
+  }
+}
+
+std::string format(const char* pattern, double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, pattern, value);
+  return text;
+}
+
+void print_header(const ocp::Problem& problem, const std::string& path, const char* solver) {
+  const ocp::Cost& stage = problem.stage_cost();
+  const ocp::Cost& terminal = problem.terminal_cost();
+  std::printf("tron solve %s: T = %d, n = %d, m = %d, %d stage and %d terminal max-terms%s; "
+              "solver %s\n",
+              path.c_str(), problem.horizon(), problem.state_dim(), problem.control_dim(),
+              stage.num_max_terms(), terminal.num_max_terms(),
+              problem.is_convex_linear() ? " (convex)" : "", solver);
+  std::fflush(stdout);
+}
+
+void print_report(const solvers::TrajectoryResult& r) {
+  std::cout << "status      " << core::to_string(r.status) << ": " << r.message << "\n"
+            << "objective   " << format("%.10e", r.objective) << " (initial "
+            << format("%.10e", r.initial_objective) << ")\n";
+  if (std::isfinite(r.lower_bound)) {
+    std::cout << "lower bound " << format("%.10e", r.lower_bound) << " (certified relative gap "
+              << format("%.2e", r.gap) << ")\n";
+  }
+  std::cout << "iterations  " << r.iterations << " outer, " << r.inner_iterations << " inner\n"
+            << "time        " << format("%.3e", r.time_s) << " s (setup "
+            << format("%.3e", r.setup_time_s) << " s)\n";
+}
+
+void run_solve(const SolveSettings& s) {
+  const SolverEntry& entry = find_solver(s.solver);
+  if (entry.run == nullptr) throw UsageError("--solver " + s.solver + ": " + entry.unavailable_reason);
+  if (!s.out_path.empty()) check_output_path(s.out_path);
+
+  // Bad files throw std::invalid_argument naming the path and the field: exit code 2.
+  const io::LinearProblemSpec spec = io::read_linear_problem(s.problem_path);
+  const ocp::Problem problem = io::to_problem(spec);
+
+  std::ostream* log = s.quiet || s.verbosity == 0 ? nullptr : &std::cout;
+  if (!s.quiet) print_header(problem, s.problem_path, entry.name);
+  const solvers::TrajectoryResult result = entry.run(problem, s, log);
+  std::cout.flush();
+  if (!s.quiet) print_report(result);
+
+  if (!s.out_path.empty()) {
+    io::ResultJsonExtras extras;
+    extras.strings.emplace_back("problem", s.problem_path);
+    io::write_result_json(s.out_path, result, extras);
+    if (!s.quiet) std::cout << "wrote       " << s.out_path << "\n";
+  }
+}
+
+}  // namespace
 
 void register_solve_command(CLI::App& app) {
-  auto* solve = app.add_subcommand("solve", "Solve a problem file (linear problem format)");
-  solve->callback([] { throw UsageError("solve: not available yet"); });
+  auto settings = std::make_shared<SolveSettings>();
+  auto* solve = app.add_subcommand(
+      "solve", "Solve a problem file of the linear format (docs/problem-format.md)");
+  solve->add_option("problem", settings->problem_path, "Problem file (JSON, tron.linear.v1)")
+      ->required()
+      ->type_name("PROBLEM.json");
+  solve->add_option("--solver", settings->solver, "Solver: tron (default), ilqr or admm")
+      ->check(CLI::IsMember({"tron", "ilqr", "admm"}))
+      ->type_name("NAME");
+  solve->add_option("--max-iterations", settings->max_iterations,
+                    "Outer iterations (tron: dual updates; ilqr: iLQR iterations)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("K");
+  solve->add_option("--tolerance", settings->tolerance,
+                    "tron: relative gap and stationarity tolerance; ilqr: gradient tolerance")
+      ->check(CLI::PositiveNumber)
+      ->type_name("E");
+  solve->add_option("--out", settings->out_path, "Write the result (JSON) to this file")
+      ->type_name("RESULT.json");
+  solve->add_option("--eta", settings->eta, "tron: initial smoothing parameter eta")
+      ->check(CLI::PositiveNumber)
+      ->type_name("ETA");
+  solve->add_option("--eta-decrease", settings->eta_decrease,
+                    "tron: eta_{k+1} = max(eta_min, C eta_k), C in (0, 1]; 1 keeps eta fixed")
+      ->check(CLI::Range(std::numeric_limits<double>::min(), 1.0))
+      ->type_name("C");
+  solve->add_option("--eta-min", settings->eta_min, "tron: floor of the eta schedule")
+      ->check(CLI::PositiveNumber)
+      ->type_name("ETA");
+  solve->add_option("--time-limit", settings->time_limit_s, "Wall-time budget of the solve, seconds")
+      ->check(CLI::PositiveNumber)
+      ->type_name("S");
+  solve->add_option("--verbosity", settings->verbosity,
+                    "0: no iteration log; 1: one row per outer iteration; 2: also inner rows")
+      ->check(CLI::Range(0, 2))
+      ->type_name("V");
+  solve->add_flag("-q,--quiet", settings->quiet, "Print nothing on success");
+  solve->callback([settings] { run_solve(*settings); });
 }
 
 }  // namespace tron::apps
