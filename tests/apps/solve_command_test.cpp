@@ -354,6 +354,14 @@ TEST(SolveCommand, QuietPrintsNothingOnSuccess) {
   EXPECT_EQ(s.file.result.status, core::Status::kConverged);
 }
 
+TEST(SolveCommand, VerbosityZeroPrintsTheReportWithoutTheLog) {
+  const std::string dir = scratch();
+  const CliRun run = run_cli("solve '" + kData + "linear_tiny.json' --verbosity 0", dir);
+  EXPECT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.out.find("status      "), std::string::npos) << run.out;
+  EXPECT_EQ(run.out.find("iter "), std::string::npos) << run.out;
+}
+
 TEST(SolveCommand, IlqrBaselineWritesAResultNoBetterThanTheOptimum) {
   const std::string dir = scratch();
   const Solved s = solve_file("linear_example.json", "--solver ilqr --quiet", dir);
