@@ -6,11 +6,33 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include "tron/core/assert.hpp"
+#include <string>
 
 namespace tron::core {
 namespace {
+
+// Shape and eta checks at the kernel's boundary: O(1), so they cost nothing in hot loops, and
+// they turn a caller's sizing mistake into a clear message instead of reading out of bounds.
+void check_term(const char* where, Eigen::Index pieces, Eigen::Index weights, double eta) {
+  if (pieces < 2) {
+    throw std::invalid_argument(std::string(where) + ": a max-term needs at least 2 pieces, got " +
+                                std::to_string(pieces));
+  }
+  if (weights != pieces) {
+    throw std::invalid_argument(std::string(where) + ": g has " + std::to_string(pieces) +
+                                " pieces but log_theta has " + std::to_string(weights) +
+                                " entries");
+  }
+  if (!(eta > 0.0) || !std::isfinite(eta)) {
+    throw std::invalid_argument(std::string(where) + ": eta = " + std::to_string(eta) +
+                                ": must be finite and > 0");
+  }
+}
+
+template <class M>
+std::string shape(const M& m) {
+  return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
+}
 
 // Index of the largest z_j = log_theta_j + g_j / eta, and that value.
 Eigen::Index argmax_exponent(const Eigen::Ref<const Eigen::VectorXd>& g,
@@ -56,8 +78,11 @@ double smooth_max(const Eigen::Ref<const Eigen::VectorXd>& g,
                   const Eigen::Ref<const Eigen::VectorXd>& log_theta,
                   double eta,
                   Eigen::Ref<Eigen::VectorXd> lambda) {
-  TRON_ASSERT(g.size() >= 1 && g.size() == log_theta.size() && g.size() == lambda.size());
-  TRON_ASSERT(eta > 0.0);
+  check_term("smooth_max", g.size(), log_theta.size(), eta);
+  if (lambda.size() != g.size()) {
+    throw std::invalid_argument("smooth_max: lambda has " + std::to_string(lambda.size()) +
+                                " entries, expected " + std::to_string(g.size()));
+  }
   double z_max = 0.0;
   const Eigen::Index best = argmax_exponent(g, log_theta, eta, &z_max);
   double sum = 0.0;
@@ -72,8 +97,7 @@ double smooth_max(const Eigen::Ref<const Eigen::VectorXd>& g,
 double smooth_max_value(const Eigen::Ref<const Eigen::VectorXd>& g,
                         const Eigen::Ref<const Eigen::VectorXd>& log_theta,
                         double eta) {
-  TRON_ASSERT(g.size() >= 1 && g.size() == log_theta.size());
-  TRON_ASSERT(eta > 0.0);
+  check_term("smooth_max_value", g.size(), log_theta.size(), eta);
   double z_max = 0.0;
   const Eigen::Index best = argmax_exponent(g, log_theta, eta, &z_max);
   return smoothed_value(g, log_theta, eta, best, shifted_sum(g, log_theta, eta, z_max));
@@ -82,8 +106,7 @@ double smooth_max_value(const Eigen::Ref<const Eigen::VectorXd>& g,
 void dual_update(const Eigen::Ref<const Eigen::VectorXd>& g,
                  double eta,
                  Eigen::Ref<Eigen::VectorXd> log_theta) {
-  TRON_ASSERT(g.size() >= 1 && g.size() == log_theta.size());
-  TRON_ASSERT(eta > 0.0);
+  check_term("dual_update", g.size(), log_theta.size(), eta);
   double z_max = 0.0;
   argmax_exponent(g, log_theta, eta, &z_max);
   const double log_sum = std::log(shifted_sum(g, log_theta, eta, z_max));
@@ -94,7 +117,10 @@ void dual_update(const Eigen::Ref<const Eigen::VectorXd>& g,
 }
 
 Eigen::VectorXd log_weights(const Eigen::Ref<const Eigen::VectorXd>& theta) {
-  if (theta.size() == 0) throw std::invalid_argument("dual weights: empty weight vector");
+  if (theta.size() < 2) {
+    throw std::invalid_argument("dual weights: a max-term needs at least 2 weights, got " +
+                                std::to_string(theta.size()));
+  }
   double total = 0.0;
   for (Eigen::Index j = 0; j < theta.size(); ++j) {
     if (!std::isfinite(theta[j]) || theta[j] <= 0.0) {
@@ -118,7 +144,11 @@ Eigen::VectorXd weights(const Eigen::Ref<const Eigen::VectorXd>& log_theta) {
 void add_smoothed_gradient(const Eigen::Ref<const Eigen::VectorXd>& lambda,
                            const Eigen::Ref<const Eigen::MatrixXd>& G,
                            Eigen::Ref<Eigen::VectorXd> gradient) {
-  TRON_ASSERT(G.cols() == lambda.size() && G.rows() == gradient.size());
+  if (G.cols() != lambda.size() || G.rows() != gradient.size()) {
+    throw std::invalid_argument("add_smoothed_gradient: G is " + shape(G) + ", lambda has " +
+                                std::to_string(lambda.size()) + " entries and gradient " +
+                                std::to_string(gradient.size()));
+  }
   gradient.noalias() += G * lambda;
 }
 
@@ -127,9 +157,17 @@ void add_smoothing_curvature(const Eigen::Ref<const Eigen::VectorXd>& lambda,
                              double eta,
                              Eigen::Ref<Eigen::MatrixXd> hessian,
                              Eigen::Ref<Eigen::MatrixXd> scratch) {
-  TRON_ASSERT(G.cols() == lambda.size() && scratch.rows() == G.rows() &&
-              scratch.cols() == G.cols());
-  TRON_ASSERT(hessian.rows() == G.rows() && hessian.cols() == G.rows());
+  if (G.cols() != lambda.size() || scratch.rows() != G.rows() || scratch.cols() != G.cols() ||
+      hessian.rows() != G.rows() || hessian.cols() != G.rows()) {
+    throw std::invalid_argument("add_smoothing_curvature: G is " + shape(G) + ", lambda has " +
+                                std::to_string(lambda.size()) + " entries, hessian is " +
+                                shape(hessian) + ", scratch is " + shape(scratch) +
+                                " (expected n x n and n x K)");
+  }
+  if (!(eta > 0.0) || !std::isfinite(eta)) {
+    throw std::invalid_argument("add_smoothing_curvature: eta = " + std::to_string(eta) +
+                                ": must be finite and > 0");
+  }
   // scratch_j = G_j - gbar: centring first keeps the sum positive semi-definite.
   for (Eigen::Index j = 0; j < G.cols(); ++j) scratch.col(j) = G.col(j);
   for (Eigen::Index i = 0; i < G.rows(); ++i) {

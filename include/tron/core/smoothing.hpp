@@ -19,36 +19,50 @@ namespace tron::core {
 inline constexpr double kMinLogWeight = -1e300;
 
 /// Smoothed value of one max-term and its softmax weights.
-/// \param g          K >= 1 finite piece values g_j(y).
+/// \param g          K >= 2 finite piece values g_j(y).
 /// \param log_theta  K log-weights (log of a point of the simplex; need not be normalised).
 /// \param eta        smoothing parameter, > 0.
 /// \param lambda     out, K: softmax(log_theta + g / eta), on the simplex.
 /// \return eta * log(sum_j exp(log_theta_j) exp(g_j / eta)); tends to max_j g_j as eta -> 0.
-/// Allocates nothing.
+/// Accuracy: absolute error about eps * (max|g| + eta), the condition number of the value
+/// (log(sum) is rounded, then multiplied by eta).
+/// Allocates nothing. Throws std::invalid_argument when K < 2, the sizes differ or eta is not
+/// finite and > 0 (O(1) checks). A non-finite g gives a non-finite result, for the caller's
+/// isfinite check (solvers turn it into Status::kNumericalError, never an exception).
+///
+/// Example:
+/// \code
+///   Eigen::Vector2d g(1.0, -2.0), lambda;
+///   Eigen::VectorXd log_theta = tron::core::log_weights(Eigen::Vector2d(0.5, 0.5));
+///   double L = tron::core::smooth_max(g, log_theta, 1e-3, lambda);  // ~1.0 - 1e-3 log 2
+/// \endcode
 double smooth_max(const Eigen::Ref<const Eigen::VectorXd>& g,
                   const Eigen::Ref<const Eigen::VectorXd>& log_theta,
                   double eta,
                   Eigen::Ref<Eigen::VectorXd> lambda);
 
-/// Same value as smooth_max without the weights.
+/// Same value as smooth_max without the weights (same checks).
 double smooth_max_value(const Eigen::Ref<const Eigen::VectorXd>& g,
                         const Eigen::Ref<const Eigen::VectorXd>& log_theta,
                         double eta);
 
 /// The dual update theta <- softmax(log theta + g / eta), done exactly in log space
-/// (log_theta becomes log lambda, normalised, floored at kMinLogWeight).
+/// (log_theta becomes log lambda, normalised, floored at kMinLogWeight). Same checks as
+/// smooth_max. The result is on the simplex: exp(log_theta) sums to 1 up to rounding, and every
+/// log-weight stays finite, so a piece that becomes active later can regain weight.
 void dual_update(const Eigen::Ref<const Eigen::VectorXd>& g,
                  double eta,
                  Eigen::Ref<Eigen::VectorXd> log_theta);
 
 /// Normalised log-weights of a point `theta` of the simplex; every entry must be > 0.
-/// Throws std::invalid_argument for a non-finite, non-positive or empty theta.
+/// Throws std::invalid_argument for fewer than 2 entries or a non-finite or non-positive one.
 Eigen::VectorXd log_weights(const Eigen::Ref<const Eigen::VectorXd>& theta);
 
 /// Weights theta = exp(log_theta), normalised to sum 1 (may underflow to 0 for display only).
 Eigen::VectorXd weights(const Eigen::Ref<const Eigen::VectorXd>& log_theta);
 
 /// gradient += G * lambda, the smoothed gradient. G is n x K, column j = grad g_j.
+/// Throws std::invalid_argument on mismatched sizes.
 void add_smoothed_gradient(const Eigen::Ref<const Eigen::VectorXd>& lambda,
                            const Eigen::Ref<const Eigen::MatrixXd>& G,
                            Eigen::Ref<Eigen::VectorXd> gradient);
@@ -56,7 +70,8 @@ void add_smoothed_gradient(const Eigen::Ref<const Eigen::VectorXd>& lambda,
 /// hessian += (1/eta) sum_j lambda_j (G_j - gbar)(G_j - gbar)^T with gbar = G * lambda: the
 /// curvature the log-sum-exp adds to the lambda-weighted piece Hessians (which the caller adds).
 /// Computed in centred form so that it stays positive semi-definite in floating point.
-/// `scratch` must be n x K (no allocation).
+/// `scratch` must be n x K (no allocation). Throws std::invalid_argument on mismatched sizes
+/// or an eta that is not finite and > 0.
 void add_smoothing_curvature(const Eigen::Ref<const Eigen::VectorXd>& lambda,
                              const Eigen::Ref<const Eigen::MatrixXd>& G,
                              double eta,
