@@ -1,13 +1,87 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
-// `tron run`: placeholder until the experiments land.
+// `tron run EXPERIMENT|all [--solver NAME ...] [--out DIR] [--quick] [--data PATH]`: runs the
+// paper's experiments through the table in experiments/registry.hpp, writes
+// DIR/EXPERIMENT/SOLVER.json, the figures and DIR/summary.md, and prints progress.
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "commands.hpp"
+#include "experiments/registry.hpp"
 
 namespace tron::apps {
+namespace {
+
+struct RunArguments {
+  std::string experiment;
+  std::vector<std::string> solvers;
+  std::string out_dir = "results";
+  std::string data_path;
+  bool quick = false;
+  bool quiet = false;
+  bool verbose = false;
+  bool no_figures = false;
+};
+
+std::string known_experiments() {
+  std::string names;
+  for (const experiments::Experiment& e : experiments::experiments()) names += e.name + ", ";
+  return names + "all";
+}
+
+void run(const RunArguments& args) {
+  std::vector<const experiments::Experiment*> selected;
+  if (args.experiment == "all") {
+    for (const experiments::Experiment& e : experiments::experiments()) selected.push_back(&e);
+  } else if (const experiments::Experiment* e = experiments::find_experiment(args.experiment)) {
+    selected.push_back(e);
+  } else {
+    throw UsageError("run: unknown experiment '" + args.experiment + "' (known: " +
+                     known_experiments() + ")");
+  }
+  for (const std::string& solver : args.solvers) {
+    bool known = false;
+    std::string names;
+    for (const experiments::Experiment* e : selected) {
+      for (const std::string& s : e->solvers) {
+        known = known || s == solver;
+        if (names.find(s) == std::string::npos) names += (names.empty() ? "" : ", ") + s;
+      }
+    }
+    if (!known) {
+      throw UsageError("run: unknown solver '" + solver + "' for " + args.experiment +
+                       " (known: " + names + ")");
+    }
+  }
+  experiments::RunOptions options;
+  options.out_dir = args.out_dir;
+  options.solvers = args.solvers;
+  options.quick = args.quick;
+  options.data_path = args.data_path;
+  options.figures = !args.no_figures;
+  options.progress = args.quiet ? nullptr : &std::cout;
+  options.log = args.verbose ? &std::cout : nullptr;
+  const auto rows = experiments::run_experiments(selected, options);
+  if (!args.quiet) std::cout << "ran " << rows.size() << " solver runs\n";
+}
+
+}  // namespace
 
 void register_run_command(CLI::App& app) {
-  auto* run = app.add_subcommand("run", "Run the paper's experiments");
-  run->callback([] { throw UsageError("run: not available yet"); });
+  auto args = std::make_shared<RunArguments>();
+  auto* cmd = app.add_subcommand("run", "Run the paper's experiments (" + known_experiments() +
+                                            "), write results, figures and a summary");
+  cmd->add_option("experiment", args->experiment, "Experiment name, or all")->required();
+  cmd->add_option("--solver", args->solvers, "Only these solvers (repeatable)");
+  cmd->add_option("--out", args->out_dir, "Output directory (default: results)");
+  cmd->add_flag("--quick", args->quick, "Shorter runs for a smoke test");
+  cmd->add_option("--data", args->data_path, "Data file override (lasso: the CSV)");
+  cmd->add_flag("--quiet", args->quiet, "No progress output");
+  cmd->add_flag("--verbose", args->verbose, "Print every solver's iteration log");
+  cmd->add_flag("--no-figures", args->no_figures, "Do not run the plot scripts");
+  cmd->callback([args] { run(*args); });
 }
 
 }  // namespace tron::apps

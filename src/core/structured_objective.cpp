@@ -139,6 +139,32 @@ double StructuredObjective::value(const Eigen::Ref<const Eigen::VectorXd>& y) co
   return total;
 }
 
+double StructuredObjective::evaluate_active(const Eigen::Ref<const Eigen::VectorXd>& y,
+                                            Eigen::VectorXd* gradient,
+                                            Eigen::MatrixXd* hessian,
+                                            Eigen::VectorXd& gradient_scratch,
+                                            Eigen::MatrixXd& hessian_scratch) const {
+  double total = 0.0;
+  if (smooth_) {
+    total = smooth_->evaluate(y, gradient, hessian);
+  } else {
+    if (gradient != nullptr) gradient->setZero();
+    if (hessian != nullptr) hessian->setZero();
+  }
+  for (int i = 0; i < num_terms(); ++i) {
+    int active = 0;
+    total += max_term_value(i, y, &active);
+    const SmoothFunction& piece = *terms_[i][active];
+    if (gradient == nullptr && hessian == nullptr) continue;
+    const bool want_hessian = hessian != nullptr && !piece.is_affine();
+    piece.evaluate(y, gradient != nullptr ? &gradient_scratch : nullptr,
+                   want_hessian ? &hessian_scratch : nullptr);
+    if (gradient != nullptr) *gradient += gradient_scratch;
+    if (want_hessian) *hessian += hessian_scratch;
+  }
+  return total;
+}
+
 SmoothedObjective::SmoothedObjective(const StructuredObjective& objective)
     : objective_(&objective) {
   const int n = objective.dimension();

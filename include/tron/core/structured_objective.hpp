@@ -70,6 +70,17 @@ class StructuredObjective {
   /// Allocates nothing.
   double value(const Eigen::Ref<const Eigen::VectorXd>& y) const;
 
+  /// F(y) with the derivatives of its active pieces: *gradient = grad f + sum_i grad g_{i,a_i}
+  /// (a subgradient of F; a_i = the first maximising piece of term i) and *hessian likewise,
+  /// as the subgradient and non-smooth Newton baselines use. Null outputs are skipped;
+  /// `gradient_scratch` (n) and `hessian_scratch` (n x n) are caller-owned buffers.
+  /// No size checks, no allocation.
+  double evaluate_active(const Eigen::Ref<const Eigen::VectorXd>& y,
+                         Eigen::VectorXd* gradient,
+                         Eigen::MatrixXd* hessian,
+                         Eigen::VectorXd& gradient_scratch,
+                         Eigen::MatrixXd& hessian_scratch) const;
+
   /// max_j g_ij(y) and the index of the first maximising piece (no size check; no allocation).
   double max_term_value(int term, const Eigen::Ref<const Eigen::VectorXd>& y, int* argmax) const;
 

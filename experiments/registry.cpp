@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// The experiment table. To add a task: include its header and add a row below.
+#include "experiments/registry.hpp"
+
+#include <algorithm>
+#include <ostream>
+
+#include "experiments/lasso.hpp"
+
+namespace tron::experiments {
+
+bool RunOptions::wants(const std::string& solver) const {
+  return solvers.empty() || std::find(solvers.begin(), solvers.end(), solver) != solvers.end();
+}
+
+const std::vector<Experiment>& experiments() {
+  static const std::vector<Experiment> table = {
+      {"lasso", "2-D lasso of the paper's Fig. 2: TRON, Newton, subgradient",
+       {"tron", "newton", "subgradient"}, &run_lasso},
+  };
+  return table;
+}
+
+const Experiment* find_experiment(std::string_view name) {
+  for (const Experiment& e : experiments()) {
+    if (e.name == name) return &e;
+  }
+  return nullptr;
+}
+
+std::vector<SummaryRow> run_experiments(const std::vector<const Experiment*>& selected,
+                                        const RunOptions& options) {
+  std::vector<SummaryRow> rows;
+  for (const Experiment* e : selected) {
+    if (options.progress != nullptr) *options.progress << "== " << e->name << '\n';
+    std::vector<SummaryRow> more = e->run(options);
+    rows.insert(rows.end(), more.begin(), more.end());
+  }
+  const std::string path = options.out_dir + "/summary.md";
+  write_summary(path, rows);
+  if (options.progress != nullptr) *options.progress << "wrote " << path << '\n';
+  return rows;
+}
+
+}  // namespace tron::experiments

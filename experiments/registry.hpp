@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// The table of the paper's experiments behind `tron run`: name -> run function. Adding an
+// experiment is one #include and one row in registry.cpp.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "experiments/summary.hpp"
+
+namespace tron::experiments {
+
+/// What `tron run` passes to an experiment.
+struct RunOptions {
+  /// Results go to out_dir/<experiment>/<solver>.json (+ figures); summary.md to out_dir.
+  std::string out_dir = "results";
+  /// Solvers to run; empty = all of the experiment's. Names an experiment does not have are
+  /// skipped by it (the CLI rejects names no selected experiment has).
+  std::vector<std::string> solvers;
+  /// Fewer iterations for a smoke test (each experiment says what it shortens).
+  bool quick = false;
+  /// Data file override (lasso: the CSV); empty = the experiment's in-repo default.
+  std::string data_path;
+  /// Make the figures (runs the scripts/ plot script; a failure only warns).
+  bool figures = true;
+  /// One line per solver run and warnings (null = silent); not owned.
+  std::ostream* progress = nullptr;
+  /// Iteration logs of the solvers (null = none); not owned.
+  std::ostream* log = nullptr;
+
+  /// True when `solver` is selected (solvers empty or containing it).
+  bool wants(const std::string& solver) const;
+};
+
+/// Runs one experiment: writes its files and returns one summary row per solver run.
+/// Throws std::invalid_argument for bad input (e.g. an unreadable data file).
+using RunFunction = std::vector<SummaryRow> (*)(const RunOptions&);
+
+/// One row of the table.
+struct Experiment {
+  std::string name;                  ///< as typed after `tron run`
+  std::string description;           ///< one line for --help
+  std::vector<std::string> solvers;  ///< solver names it runs, in order
+  RunFunction run;
+};
+
+/// Every experiment, in the order `tron run all` runs them.
+const std::vector<Experiment>& experiments();
+
+/// The experiment called `name`, or null.
+const Experiment* find_experiment(std::string_view name);
+
+/// Runs the experiments in order and writes out_dir/summary.md with all their rows.
+std::vector<SummaryRow> run_experiments(const std::vector<const Experiment*>& selected,
+                                        const RunOptions& options);
+
+}  // namespace tron::experiments
