@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// The differential-drive task (paper section 6.2, EXPERIMENTS.md section 2): a circular robot
+// (radius 1.675) drives from (0, -25) to (0, 25) among 11 round obstacles and 4 walls; each
+// obstacle or wall is a hinge max(0, -rho nu d_i(x)) on its signed distance d_i, so the cost is
+// zero off the obstacles and grows linearly with penetration.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
+
+#include "tron/ocp/problem.hpp"
+#include "tron/solvers/ilqr.hpp"
+#include "tron/solvers/tron_ilqr.hpp"
+
+namespace tron::experiments {
+
+/// Continuous unicycle-like kinematics of a differential drive with wheel base 2.58:
+///   px' = (vl + vr)/2 cos(h),  py' = (vl + vr)/2 sin(h),  h' = (vr - vl)/2.58,
+/// discretised by one RK4 step (default, as the authors' code) or RK3 (as the paper says).
+struct DiffDriveModel {
+  static constexpr int kStateDim = 3;
+  static constexpr int kControlDim = 2;
+  double dt = 1.0 / 6.0;
+  double wheel_base = 2.58;
+  bool rk3 = false;
+
+  template <typename Scalar>
+  void derivative(const Eigen::Matrix<Scalar, 3, 1>& x,
+                  const Eigen::Matrix<Scalar, 2, 1>& u,
+                  Eigen::Matrix<Scalar, 3, 1>& xdot) const {
+    using std::cos;
+    using std::sin;
+    const Scalar speed = 0.5 * (u(0) + u(1));
+    xdot(0) = speed * cos(x(2));
+    xdot(1) = speed * sin(x(2));
+    xdot(2) = (u(1) - u(0)) / wheel_base;
+  }
+
+  template <typename Scalar>
+  void step(const Eigen::Matrix<Scalar, 3, 1>& x,
+            const Eigen::Matrix<Scalar, 2, 1>& u,
+            Eigen::Matrix<Scalar, 3, 1>& x_next) const {
+    using Vec = Eigen::Matrix<Scalar, 3, 1>;
+    Vec k1, k2, k3, k4, y;
+    derivative<Scalar>(x, u, k1);
+    if (rk3) {  // Kutta's third-order method
+      y = x + (0.5 * dt) * k1;
+      derivative<Scalar>(y, u, k2);
+      y = x + dt * (2.0 * k2 - k1);
+      derivative<Scalar>(y, u, k3);
+      x_next = x + (dt / 6.0) * (k1 + 4.0 * k2 + k3);
+      return;
+    }
+    y = x + (0.5 * dt) * k1;
+    derivative<Scalar>(y, u, k2);
+    y = x + (0.5 * dt) * k2;
+    derivative<Scalar>(y, u, k3);
+    y = x + dt * k3;
+    derivative<Scalar>(y, u, k4);
+    x_next = x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+};
+
+/// A round obstacle (centre, radius) of the scene.
+struct Obstacle {
+  Eigen::Vector2d centre;
+  double radius;
+};
+
+/// The diff-drive task with EXPERIMENTS.md's settings; `iterations` may be lowered for tests.
+struct DiffDriveTask {
+  int horizon = 150;
+  double dt = 1.0 / 6.0;
+  bool rk3 = false;
+  /// Outer iterations of TRON and iterations of the iLQR baseline (EXPERIMENTS.md: 200).
+  int iterations = 200;
+  double robot_radius = 1.675;
+  double rho = 10.0;
+  double nu = 1.0;
+  double tron_eta = 1.0;
+  /// Walls: the free box is [x_min, x_max] x [y_min, y_max].
+  double x_min = -20.0, x_max = 20.0, y_min = -30.0, y_max = 30.0;
+
+  /// The 11 obstacles of radius 2.
+  static std::vector<Obstacle> obstacles();
+  /// Start (0, -25, pi) and goal (0, 25, pi).
+  static Eigen::Vector3d start();
+  static Eigen::Vector3d goal();
+
+  /// min sum_{t<T} [ (u_t - ubar)'R(u_t - ubar) + sum_{15 terms} max(0, -rho nu d_i(x_t)) ]
+  ///     + (x_T - g)'Q(x_T - g),  Q = 30 I, R = 0.6 I, ubar = (2.5, 2.5).
+  ocp::Problem problem() const;
+  /// Zero controls.
+  ocp::ControlTrajectory initial_controls() const;
+  /// Duals (0.9, 0.1) on (0, -rho nu d), eta = 1 fixed, `iterations` outer iterations.
+  solvers::TronIlqrOptions tron_options() const;
+  /// iLQR on the non-smooth cost, `iterations` iterations.
+  solvers::IlqrOptions ilqr_options() const;
+
+  /// Smallest signed clearance over x_1..x_T of the path (n x (T+1)) to every obstacle and
+  /// wall (negative = penetration).
+  double min_clearance(const ocp::StateTrajectory& x) const;
+};
+
+}  // namespace tron::experiments

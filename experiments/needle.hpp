@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// The steerable-needle task (paper section 6.3, EXPERIMENTS.md section 3): a bevel-tip needle
+// on SE(3) with state (p, r) (position, rotation vector) and control (v, w, k) (insertion
+// speed, spin rate, curvature); X_{t+1} = X_t expm(U dt) in closed form; an L1 cost 10|w_t| on
+// the spin rate makes the optimal spin sparse.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "tron/ocp/problem.hpp"
+#include "tron/solvers/admm.hpp"
+#include "tron/solvers/ilqr.hpp"
+#include "tron/solvers/tron_ilqr.hpp"
+
+namespace tron::experiments {
+
+/// One exact step of the needle kinematics Xdot = X U over dt, with the body twist
+/// angular (v k, 0, w), linear (0, 0, v) held constant:
+///   R_{t+1} = R_t exp(skew(omega dt)),  p_{t+1} = p_t + R_t V(omega dt) (0, 0, v dt),
+/// V the SE(3) left Jacobian. Rotations are composed as unit quaternions and mapped back to
+/// the rotation vector (angle in [0, pi]); every function of an angle is written in its square
+/// with a Taylor branch near 0, so values and derivatives stay exact at zero rotation.
+/// Scalar-templated so that automatic differentiation gives the Jacobians.
+struct NeedleModel {
+  static constexpr int kStateDim = 6;
+  static constexpr int kControlDim = 3;
+  double dt = 0.1;
+
+  template <typename Scalar>
+  void step(const Eigen::Matrix<Scalar, 6, 1>& x,
+            const Eigen::Matrix<Scalar, 3, 1>& u,
+            Eigen::Matrix<Scalar, 6, 1>& x_next) const;
+};
+
+/// The needle task with EXPERIMENTS.md's settings; `iterations` may be lowered for tests.
+struct NeedleTask {
+  int horizon = 100;
+  double dt = 0.1;
+  /// Outer iterations of every solver (EXPERIMENTS.md: 100).
+  int iterations = 100;
+  double spin_weight = 10.0;  ///< the L1 weight on |w_t|
+  double admm_rho = 100.0;
+  double tron_eta = 0.3;
+
+  /// min sum_{t<T} [ 1/2 (u-ubar)'R(u-ubar) + 10|w_t| ] + sum_{0<t<T} B(p_t)
+  ///     + 1/2 (x_T - g)'Q(x_T - g),  Q = 100 I, R = diag(1.5, 0.5, 1), ubar = (0.9, 0, 1),
+  /// B(p) = sum_i exp(-(p_i + 3)) + exp(-(3 - p_i)), start p = (0, 0, -2.8), r = 0,
+  /// goal p = (-1.5, -1.5, 2.8), r = 0.
+  ocp::Problem problem() const;
+  /// (0.45, 0, 0) at every step.
+  ocp::ControlTrajectory initial_controls() const;
+  /// Duals (0.55, 0.45), eta = 0.3 fixed, `iterations` outer iterations.
+  solvers::TronIlqrOptions tron_options() const;
+  /// iLQR on the non-smooth cost, `iterations` iterations.
+  solvers::IlqrOptions ilqr_options() const;
+  /// ADMM splitting w with rho = 100, `iterations` iterations.
+  solvers::AdmmOptions admm_options() const;
+};
+
+// ---- implementation of the scalar-templated model ----
+
+namespace detail {
+
+// sin(a/2)/a and cos(a/2) as functions of a^2 (the quaternion of a rotation by angle a).
+template <typename Scalar>
+void half_angle(const Scalar& a2, Scalar& sin_half_over_a, Scalar& cos_half) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  if (a2 < 1e-2) {
+    sin_half_over_a = 0.5 - a2 * (1.0 / 48.0 - a2 * (1.0 / 3840.0 - a2 * (1.0 / 645120.0 -
+                                                                           a2 / 185794560.0)));
+    cos_half = 1.0 - a2 * (1.0 / 8.0 - a2 * (1.0 / 384.0 - a2 * (1.0 / 46080.0 -
+                                                                   a2 / 10321920.0)));
+  } else {
+    const Scalar a = sqrt(a2);
+    sin_half_over_a = sin(0.5 * a) / a;
+    cos_half = cos(0.5 * a);
+  }
+}
+
+// (1 - cos a)/a^2 and (a - sin a)/a^3 as functions of a^2 (SE(3) left Jacobian coefficients).
+template <typename Scalar>
+void left_jacobian_coefficients(const Scalar& a2, Scalar& b, Scalar& c) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  if (a2 < 1e-2) {
+    b = 0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0 - a2 / 3628800.0)));
+    c = 1.0 / 6.0 -
+        a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0 - a2 / 39916800.0)));
+  } else {
+    const Scalar a = sqrt(a2);
+    b = (1.0 - cos(a)) / a2;
+    c = (a - sin(a)) / (a2 * a);
+  }
+}
+
+template <typename Scalar>
+Eigen::Matrix<Scalar, 3, 1> cross(const Eigen::Matrix<Scalar, 3, 1>& a,
+                                  const Eigen::Matrix<Scalar, 3, 1>& b) {
+  return Eigen::Matrix<Scalar, 3, 1>(a(1) * b(2) - a(2) * b(1), a(2) * b(0) - a(0) * b(2),
+                                     a(0) * b(1) - a(1) * b(0));
+}
+
+}  // namespace detail
+
+template <typename Scalar>
+void NeedleModel::step(const Eigen::Matrix<Scalar, 6, 1>& x,
+                       const Eigen::Matrix<Scalar, 3, 1>& u,
+                       Eigen::Matrix<Scalar, 6, 1>& x_next) const {
+  using std::atan2;
+  using std::sqrt;
+  using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
+  const Vec3 p = x.template head<3>();
+  const Vec3 r = x.template tail<3>();
+  // Orientation quaternion (qw, qv) of R_t = exp(skew(r)).
+  Scalar s_r, qw;
+  detail::half_angle<Scalar>(r.squaredNorm(), s_r, qw);
+  const Vec3 qv = s_r * r;
+  // The step's rotation vector omega dt and translation V (0, 0, v dt).
+  const Vec3 omega(u(0) * u(2) * dt, Scalar(0.0), u(1) * dt);
+  const Vec3 linear(Scalar(0.0), Scalar(0.0), u(0) * dt);
+  const Scalar a2 = omega.squaredNorm();
+  Scalar b, c;
+  detail::left_jacobian_coefficients<Scalar>(a2, b, c);
+  const Vec3 wl = detail::cross<Scalar>(omega, linear);
+  const Vec3 dp = linear + b * wl + c * detail::cross<Scalar>(omega, wl);
+  // p_{t+1} = p_t + R_t dp (quaternion rotation).
+  const Vec3 t1 = 2.0 * detail::cross<Scalar>(qv, dp);
+  const Vec3 rotated = dp + qw * t1 + detail::cross<Scalar>(qv, t1);
+  x_next.template head<3>() = p + rotated;
+  // q_{t+1} = q_t * q_step.
+  Scalar s_w, dw;
+  detail::half_angle<Scalar>(a2, s_w, dw);
+  const Vec3 dv = s_w * omega;
+  Scalar nw = qw * dw - qv.dot(dv);
+  Vec3 nv = qw * dv + dw * qv + detail::cross<Scalar>(qv, dv);
+  if (nw < 0.0) {  // the same rotation; keeps the angle in [0, pi]
+    nw = -nw;
+    nv = -nv;
+  }
+  // Rotation vector = 2 atan2(|nv|, nw) nv / |nv|, with atan(y)/y's series near 0.
+  const Scalar s2 = nv.squaredNorm();
+  Scalar factor;
+  if (s2 < 1e-8) {
+    const Scalar y2 = s2 / (nw * nw);
+    factor = (2.0 / nw) * (1.0 - y2 * (1.0 / 3.0 - y2 * (1.0 / 5.0 - y2 / 7.0)));
+  } else {
+    const Scalar s = sqrt(s2);
+    factor = 2.0 * atan2(s, nw) / s;
+  }
+  x_next.template tail<3>() = factor * nv;
+}
+
+}  // namespace tron::experiments

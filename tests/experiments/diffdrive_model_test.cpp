@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// The diff-drive step against the closed-form arc of constant wheel speeds (local errors must
+// shrink as dt^5) and its autodiff Jacobians against central differences.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "experiments/diffdrive.hpp"
+#include "experiments/model_dynamics.hpp"
+#include "tron/testing/derivative_check.hpp"
+
+namespace tron::experiments {
+namespace {
+
+// Exact state after time h with constant wheel speeds: an arc of curvature omega / v.
+Eigen::Vector3d exact_arc(const Eigen::Vector3d& x, const Eigen::Vector2d& u, double h) {
+  const double v = 0.5 * (u(0) + u(1)), omega = (u(1) - u(0)) / 2.58;
+  const double h1 = x(2) + omega * h;
+  return {x(0) + v / omega * (std::sin(h1) - std::sin(x(2))),
+          x(1) - v / omega * (std::cos(h1) - std::cos(x(2))), h1};
+}
+
+double local_error(bool rk3, double dt) {
+  DiffDriveModel model;
+  model.dt = dt;
+  model.rk3 = rk3;
+  const Eigen::Vector3d x(1.0, -2.0, 0.7);
+  const Eigen::Vector2d u(1.5, 3.5);
+  Eigen::Vector3d next;
+  model.step<double>(x, u, next);
+  return (next - exact_arc(x, u, dt)).norm();
+}
+
+TEST(DiffDriveModel, RungeKuttaOrdersAgainstTheExactArc) {
+  const double rk4_ratio = local_error(false, 1.0 / 6.0) / local_error(false, 1.0 / 12.0);
+  const double rk3_ratio = local_error(true, 1.0 / 6.0) / local_error(true, 1.0 / 12.0);
+  EXPECT_NEAR(rk4_ratio, 32.0, 3.0);  // local error O(dt^5)
+  // With the wheel speeds held the heading is exact and the position is a quadrature of
+  // cos/sin(h(t)), for which Kutta's RK3 is Simpson's rule, as RK4 is: O(dt^5) locally.
+  EXPECT_NEAR(rk3_ratio, 32.0, 3.0);
+  EXPECT_LT(local_error(false, 1.0 / 6.0), 1e-4);
+}
+
+TEST(DiffDriveModel, JacobiansMatchCentralDifferences) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (bool rk3 : {false, true}) {
+    DiffDriveModel model;
+    model.rk3 = rk3;
+    const ModelDynamics<DiffDriveModel> dynamics(model);
+    for (int i = 0; i < 20; ++i) {
+      const Eigen::VectorXd x = Eigen::Vector3d(10 * unit(rng), 10 * unit(rng), 4 * unit(rng));
+      const Eigen::VectorXd u = Eigen::Vector2d(3 * unit(rng), 3 * unit(rng));
+      Eigen::VectorXd next(3);
+      Eigen::MatrixXd fx(3, 3), fu(3, 2);
+      dynamics.linearize(0, x, u, next, fx, fu);
+      auto f = [&](const Eigen::VectorXd& xv, const Eigen::VectorXd& uv) {
+        Eigen::VectorXd out(3);
+        dynamics.step(0, xv, uv, out);
+        return out;
+      };
+      EXPECT_LT((next - f(x, u)).norm(), 1e-15);
+      auto cx = testing::check_jacobian([&](const Eigen::VectorXd& v) { return f(v, u); }, fx, x,
+                                        "fx");
+      auto cu = testing::check_jacobian([&](const Eigen::VectorXd& v) { return f(x, v); }, fu, u,
+                                        "fu");
+      EXPECT_TRUE(cx.ok) << cx.log;
+      EXPECT_TRUE(cu.ok) << cu.log;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tron::experiments

@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// The needle's closed-form SE(3) step against a matrix exponential of the twist computed by
+// scaling and squaring, and its autodiff Jacobians against central differences (also at zero
+// rotation, where the series branches are used).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "experiments/model_dynamics.hpp"
+#include "experiments/needle.hpp"
+#include "tron/testing/derivative_check.hpp"
+
+namespace tron::experiments {
+namespace {
+
+using Mat4 = Eigen::Matrix4d;
+
+// exp(M) by scaling and squaring a 20-term Taylor series: independent of the closed form.
+Mat4 expm(const Mat4& M) {
+  int squarings = 0;
+  double norm = M.lpNorm<Eigen::Infinity>();
+  while (norm > 0.1) {
+    norm /= 2.0;
+    ++squarings;
+  }
+  const Mat4 S = M / std::pow(2.0, squarings);
+  Mat4 term = Mat4::Identity(), sum = Mat4::Identity();
+  for (int k = 1; k <= 20; ++k) {
+    term = term * S / k;
+    sum += term;
+  }
+  for (int i = 0; i < squarings; ++i) sum = sum * sum;
+  return sum;
+}
+
+Eigen::Matrix3d rotation(const Eigen::Vector3d& r) {
+  const double angle = r.norm();
+  if (angle == 0.0) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, r / angle).toRotationMatrix();
+}
+
+Mat4 pose(const Eigen::Matrix<double, 6, 1>& x) {
+  Mat4 X = Mat4::Identity();
+  X.topLeftCorner<3, 3>() = rotation(x.tail<3>());
+  X.topRightCorner<3, 1>() = x.head<3>();
+  return X;
+}
+
+Mat4 twist(const Eigen::Vector3d& u) {
+  const double v = u(0), w = u(1), k = u(2);
+  Mat4 U = Mat4::Zero();
+  // Angular (v k, 0, w): skew matrix; linear (0, 0, v).
+  U(0, 1) = -w;
+  U(1, 0) = w;
+  U(1, 2) = -v * k;
+  U(2, 1) = v * k;
+  U(2, 3) = v;
+  return U;
+}
+
+Eigen::Matrix<double, 6, 1> step(const NeedleModel& model,
+                                 const Eigen::Matrix<double, 6, 1>& x,
+                                 const Eigen::Vector3d& u) {
+  Eigen::Matrix<double, 6, 1> next;
+  model.step<double>(x, u, next);
+  return next;
+}
+
+std::vector<std::pair<Eigen::Matrix<double, 6, 1>, Eigen::Vector3d>> sample_points() {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<std::pair<Eigen::Matrix<double, 6, 1>, Eigen::Vector3d>> points;
+  Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();
+  x(2) = -2.8;
+  points.push_back({x, Eigen::Vector3d(0.45, 0.0, 0.0)});  // the task's start: no rotation
+  points.push_back({x, Eigen::Vector3d(0.9, 1e-7, 1.0)});  // tiny spin
+  for (int i = 0; i < 20; ++i) {
+    Eigen::Matrix<double, 6, 1> xi;
+    for (int j = 0; j < 6; ++j) xi(j) = 2.0 * unit(rng);
+    if (i % 4 == 0) xi.tail<3>() *= 1e-3;  // near-zero rotations (series branch)
+    const Eigen::Vector3d ui(1.0 + unit(rng), 3.0 * unit(rng), 2.0 * unit(rng));
+    points.push_back({xi, ui});
+  }
+  return points;
+}
+
+TEST(NeedleModel, StepEqualsMatrixExponentialOfTheTwist) {
+  const NeedleModel model;
+  for (const auto& [x, u] : sample_points()) {
+    const Mat4 expected = pose(x) * expm(twist(u) * model.dt);
+    const Eigen::Matrix<double, 6, 1> next = step(model, x, u);
+    const Mat4 got = pose(next);
+    EXPECT_LT((got - expected).lpNorm<Eigen::Infinity>(), 1e-12)
+        << "x = " << x.transpose() << ", u = " << u.transpose();
+    EXPECT_LE(next.tail<3>().norm(), M_PI + 1e-12);  // rotation vector angle in [0, pi]
+  }
+}
+
+TEST(NeedleModel, LongRolloutMatchesMatrixExponentials) {
+  const NeedleModel model;
+  Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();
+  x(2) = -2.8;
+  Mat4 X = pose(x);
+  for (int t = 0; t < 100; ++t) {
+    const Eigen::Vector3d u(0.9, 2.0 * std::sin(0.1 * t), 1.0);  // spins past angle pi
+    x = step(model, x, u);
+    X = X * expm(twist(u) * model.dt);
+  }
+  EXPECT_LT((pose(x) - X).lpNorm<Eigen::Infinity>(), 1e-10);
+}
+
+TEST(NeedleModel, JacobiansMatchCentralDifferences) {
+  const NeedleModel model;
+  const ModelDynamics<NeedleModel> dynamics(model);
+  for (const auto& [x, u] : sample_points()) {
+    Eigen::VectorXd next(6);
+    Eigen::MatrixXd fx(6, 6), fu(6, 3);
+    dynamics.linearize(0, x, u, next, fx, fu);
+    EXPECT_LT((next - step(model, x, u)).norm(), 1e-15);
+    const Eigen::VectorXd xd = x, ud = u;
+    auto fx_check = testing::check_jacobian(
+        [&](const Eigen::VectorXd& xv) { return Eigen::VectorXd(step(model, xv, u)); }, fx, xd,
+        "fx");
+    auto fu_check = testing::check_jacobian(
+        [&](const Eigen::VectorXd& uv) { return Eigen::VectorXd(step(model, x, uv)); }, fu, ud,
+        "fu");
+    EXPECT_TRUE(fx_check.ok) << fx_check.log;
+    EXPECT_TRUE(fu_check.ok) << fu_check.log;
+  }
+}
+
+TEST(NeedleModel, SeriesAndClosedFormsAgreeAtTheirSwitch) {
+  // Both sides of the a^2 = 1e-2 switch of the half-angle and left-Jacobian coefficients.
+  for (double a2 : {1e-2 * (1 - 1e-9), 1e-2 * (1 + 1e-9)}) {
+    double s, c, b, cc;
+    detail::half_angle<double>(a2, s, c);
+    detail::left_jacobian_coefficients<double>(a2, b, cc);
+    const double a = std::sqrt(a2);
+    EXPECT_NEAR(s, std::sin(a / 2) / a, 1e-15);
+    EXPECT_NEAR(c, std::cos(a / 2), 1e-15);
+    EXPECT_NEAR(b, (1 - std::cos(a)) / a2, 1e-12);
+    EXPECT_NEAR(cc, (a - std::sin(a)) / (a2 * a), 1e-11);
+  }
+}
+
+}  // namespace
+}  // namespace tron::experiments
