@@ -60,7 +60,7 @@ TEST(DiffDriveModel, JacobiansMatchCentralDifferences) {
         dynamics.step(0, xv, uv, out);
         return out;
       };
-      EXPECT_LT((next - f(x, u)).norm(), 1e-15);
+      EXPECT_EQ(next, f(x, u));
       auto cx = testing::check_jacobian([&](const Eigen::VectorXd& v) { return f(v, u); }, fx, x,
                                         "fx");
       auto cu = testing::check_jacobian([&](const Eigen::VectorXd& v) { return f(x, v); }, fu, u,

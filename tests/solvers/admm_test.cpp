@@ -24,12 +24,12 @@ struct Lasso {
 };
 
 // A small convex problem: x_{t+1} = A x + B u, stage x'Qx + u'Ru + l1'|u|, terminal x'Qf x.
-struct Setup {
+struct ConvexL1Problem {
   Eigen::MatrixXd A, B, Q, R, Qf;
   Eigen::VectorXd x0, l1;
   int T = 12;
 
-  Setup() {
+  ConvexL1Problem() {
     A.resize(3, 3);
     A << 1.0, 0.1, 0.0, -0.05, 1.0, 0.1, 0.0, 0.02, 0.98;
     B.resize(3, 2);
@@ -97,7 +97,7 @@ Eigen::VectorXd solve_lasso(const Lasso& l) {
 }
 
 TEST(Admm, ReachesTheLassoOptimumOfAConvexProblem) {
-  const Setup setup;
+  const ConvexL1Problem setup;
   const ocp::Problem problem = setup.problem();
   const Lasso lasso = setup.condense();
   const Eigen::VectorXd u_star = solve_lasso(lasso);
@@ -124,7 +124,9 @@ TEST(Admm, ReachesTheLassoOptimumOfAConvexProblem) {
   // The zeros of the optimum are found (within the primal residual).
   const Eigen::Map<const Eigen::VectorXd> u(result.u.data(), result.u.size());
   for (Eigen::Index i = 0; i < u.size(); ++i) {
-    if (u_star(i) == 0.0) EXPECT_LT(std::abs(u(i)), 1e-7) << "entry " << i;
+    if (u_star(i) == 0.0) {
+      EXPECT_LT(std::abs(u(i)), 1e-7) << "entry " << i;
+    }
   }
   EXPECT_EQ(result.history.size(), static_cast<std::size_t>(result.iterations) + 1);
   EXPECT_TRUE(std::isnan(result.history.back().eta));
@@ -132,7 +134,7 @@ TEST(Admm, ReachesTheLassoOptimumOfAConvexProblem) {
 }
 
 TEST(Admm, AdaptiveRhoAlsoReachesTheOptimum) {
-  const Setup setup;
+  const ConvexL1Problem setup;
   const ocp::Problem problem = setup.problem();
   const Lasso lasso = setup.condense();
   const double optimum = lasso_objective(lasso, solve_lasso(lasso));
@@ -149,7 +151,7 @@ TEST(Admm, AdaptiveRhoAlsoReachesTheOptimum) {
 }
 
 TEST(Admm, LogHasARhoColumnAndTheCallbackStops) {
-  const Setup setup;
+  const ConvexL1Problem setup;
   const ocp::Problem problem = setup.problem();
   std::ostringstream log;
   AdmmOptions options;
@@ -165,7 +167,7 @@ TEST(Admm, LogHasARhoColumnAndTheCallbackStops) {
 }
 
 TEST(Admm, RejectsProblemsWithoutL1Structure) {
-  const Setup setup;
+  const ConvexL1Problem setup;
   ocp::Cost stage;
   stage.set_smooth(std::make_unique<ocp::QuadraticCost>(setup.Q, setup.R));
   stage.add_max_term(ocp::hinge(Eigen::Vector3d(1.0, 0.0, 0.0), Eigen::VectorXd(), -0.5));
@@ -202,7 +204,7 @@ TEST(Admm, DefaultsValidateAndEveryRuleIsEnforced) {
             std::string::npos);
   EXPECT_NE(broken([](AdmmOptions& o) { o.time_limit_s = 0; }).find("time_limit_s"),
             std::string::npos);
-  const Setup setup;
+  const ConvexL1Problem setup;
   const ocp::Problem problem = setup.problem();
   AdmmOptions bad;
   bad.rho = -1.0;

@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// The needle task: its objective against the formula of EXPERIMENTS.md evaluated by hand,
+// cost derivatives against central differences.
+#include "experiments/needle.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "task_checks.hpp"
+
+namespace tron::experiments {
+namespace {
+
+double barrier(const Eigen::Vector3d& p) {
+  double b = 0.0;
+  for (int i = 0; i < 3; ++i) b += std::exp(-(p(i) + 3.0)) + std::exp(-(3.0 - p(i)));
+  return b;
+}
+
+TEST(Needle, ObjectiveIsTheFormula) {
+  const NeedleTask task;
+  const ocp::Problem problem = task.problem();
+  std::mt19937 rng(2);
+  std::normal_distribution<double> normal;
+  ocp::ControlTrajectory u = task.initial_controls();
+  for (int t = 0; t < task.horizon; ++t) u.col(t) += 0.3 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+  const Eigen::Vector3d ubar(0.9, 0.0, 1.0);
+  const Eigen::Vector3d R(1.5, 0.5, 1.0);
+  Eigen::Matrix<double, 6, 1> x;
+  x << 0, 0, -2.8, 0, 0, 0;
+  Eigen::Matrix<double, 6, 1> goal;
+  goal << -1.5, -1.5, 2.8, 0, 0, 0;
+  NeedleModel model;
+  double expected = 0.0;
+  for (int t = 0; t < task.horizon; ++t) {
+    const Eigen::Vector3d du = u.col(t) - ubar;
+    expected += 0.5 * du.dot(R.cwiseProduct(du)) + 10.0 * std::abs(u(1, t));
+    if (t > 0) expected += barrier(x.head<3>());
+    Eigen::Matrix<double, 6, 1> next;
+    model.step<double>(x, Eigen::Vector3d(u.col(t)), next);
+    x = next;
+  }
+  expected += 0.5 * 100.0 * (x - goal).squaredNorm();
+  EXPECT_NEAR(problem.objective(u), expected, 1e-11 * expected);
+  // The start: controls (0.45, 0, 0) drive straight up the z axis.
+  const ocp::ControlTrajectory u0 = task.initial_controls();
+  ocp::StateTrajectory x0;
+  ASSERT_TRUE(problem.rollout(u0, x0));
+  EXPECT_NEAR(x0(2, task.horizon), -2.8 + 0.45 * 0.1 * task.horizon, 1e-12);
+  EXPECT_NEAR(x0.bottomRows(3).cwiseAbs().maxCoeff(), 0.0, 1e-15);
+}
+
+TEST(Needle, CostDerivativesMatchCentralDifferences) {
+  const ocp::Problem problem = NeedleTask{}.problem();
+  Eigen::VectorXd x(6);
+  x << 0.3, -0.7, 1.9, 0.2, -0.4, 0.1;
+  for (int t : {0, 1, 50}) test::check_cost_derivatives(problem, t, x, Eigen::Vector3d(0.8, 0.3, 0.9));
+  test::check_cost_derivatives(problem, problem.horizon(), x, Eigen::VectorXd());
+  int index = -1;
+  double weight = 0.0;
+  ASSERT_EQ(problem.stage_cost().num_max_terms(), 1);
+  EXPECT_TRUE(problem.stage_cost().max_term(0).is_control_l1(&index, &weight));
+  EXPECT_EQ(index, 1);
+  EXPECT_EQ(weight, 10.0);
+}
+
+}  // namespace
+}  // namespace tron::experiments
