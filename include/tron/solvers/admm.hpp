@@ -22,6 +22,15 @@
 
 namespace tron::solvers {
 
+/// The inner iLQR options ADMM starts from: IlqrOptions' defaults without the
+/// relative-decrease stop, because near an ADMM fixed point the primal steps are tiny (their
+/// decrease ~ |u - z|^2) yet still needed for the residuals to reach their tolerances.
+inline IlqrOptions admm_inner_defaults() {
+  IlqrOptions inner;
+  inner.relative_decrease_tolerance = 0.0;
+  return inner;
+}
+
 /// Options of ADMM. The defaults run to residuals of 1e-6 with rho = 1.
 struct AdmmOptions {
   /// ADMM iterations (each: one warm-started inner iLQR solve, z step, w step). >= 1.
@@ -45,8 +54,8 @@ struct AdmmOptions {
   double rho_factor = 2.0;    ///< > 1
   /// Wall-time budget in seconds (> 0).
   double time_limit_s = std::numeric_limits<double>::infinity();
-  /// Options of the inner iLQR (its log and callback are not used).
-  IlqrOptions inner;
+  /// Options of the inner iLQR (its log and callback are not used); see admm_inner_defaults().
+  IlqrOptions inner = admm_inner_defaults();
   /// Iteration log (null = silent); not owned. Rows carry the rho column.
   std::ostream* log = nullptr;
   int verbosity = 1;
