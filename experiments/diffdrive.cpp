@@ -157,8 +157,8 @@ solvers::TronIlqrOptions DiffDriveTask::tron_options() const {
   solvers::TronIlqrOptions options;
   options.max_iterations = iterations;
   options.eta_initial = tron_eta;
-  options.eta_decrease = 1.0;
-  options.eta_min = tron_eta;
+  options.eta_decrease = tron_eta_decrease;
+  options.eta_min = std::min(tron_eta_min, tron_eta);
   options.initial_theta = Eigen::Vector2d(0.9, 0.1);
   return options;
 }

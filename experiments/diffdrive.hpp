@@ -80,6 +80,12 @@ struct DiffDriveTask {
   double rho = 10.0;
   double nu = 1.0;
   double tron_eta = 1.0;
+  /// eta_{k+1} = max(tron_eta_min, tron_eta_decrease * eta_k). The paper keeps eta fixed
+  /// (tron_eta_decrease = 1); a geometric decrease (Algorithm 1's schedule) is the default here
+  /// because with eta fixed the iteration budget ends with near-zeros at 1e-7 instead of exact
+  /// zeros and penetrations of 1e-5 (docs/experiments.md).
+  double tron_eta_decrease = 0.95;
+  double tron_eta_min = 1e-6;
   /// Walls: the free box is [x_min, x_max] x [y_min, y_max].
   double x_min = -20.0, x_max = 20.0, y_min = -30.0, y_max = 30.0;
 
@@ -94,7 +100,8 @@ struct DiffDriveTask {
   ocp::Problem problem() const;
   /// Zero controls.
   ocp::ControlTrajectory initial_controls() const;
-  /// Duals (0.9, 0.1) on (0, -rho nu d), eta = 1 fixed, `iterations` outer iterations.
+  /// Duals (0.9, 0.1) on (0, -rho nu d), eta from 1 (schedule above), `iterations` outer
+  /// iterations.
   solvers::TronIlqrOptions tron_options() const;
   /// iLQR on the non-smooth cost, `iterations` iterations.
   solvers::IlqrOptions ilqr_options() const;

@@ -4,6 +4,7 @@
 // Jacobians, a quadratic control cost plus a box barrier, and the L1 spin-rate term.
 #include "experiments/needle.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -103,8 +104,8 @@ solvers::TronIlqrOptions NeedleTask::tron_options() const {
   solvers::TronIlqrOptions options;
   options.max_iterations = iterations;
   options.eta_initial = tron_eta;
-  options.eta_decrease = 1.0;
-  options.eta_min = tron_eta;
+  options.eta_decrease = tron_eta_decrease;
+  options.eta_min = std::min(tron_eta_min, tron_eta);
   options.initial_theta = Eigen::Vector2d(0.55, 0.45);
   return options;
 }

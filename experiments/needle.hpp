@@ -43,6 +43,12 @@ struct NeedleTask {
   double spin_weight = 10.0;  ///< the L1 weight on |w_t|
   double admm_rho = 100.0;
   double tron_eta = 0.3;
+  /// eta_{k+1} = max(tron_eta_min, tron_eta_decrease * eta_k). The paper keeps eta fixed
+  /// (tron_eta_decrease = 1); a geometric decrease (Algorithm 1's schedule) is the default here
+  /// because with eta fixed the iteration budget ends with near-zeros at 1e-7 instead of exact
+  /// zeros and penetrations of 1e-5 (docs/experiments.md).
+  double tron_eta_decrease = 0.95;
+  double tron_eta_min = 1e-6;
 
   /// min sum_{t<T} [ 1/2 (u-ubar)'R(u-ubar) + 10|w_t| ] + sum_{0<t<T} B(p_t)
   ///     + 1/2 (x_T - g)'Q(x_T - g),  Q = 100 I, R = diag(1.5, 0.5, 1), ubar = (0.9, 0, 1),
@@ -51,7 +57,7 @@ struct NeedleTask {
   ocp::Problem problem() const;
   /// (0.45, 0, 0) at every step.
   ocp::ControlTrajectory initial_controls() const;
-  /// Duals (0.55, 0.45), eta = 0.3 fixed, `iterations` outer iterations.
+  /// Duals (0.55, 0.45), eta from 0.3 (schedule above), `iterations` outer iterations.
   solvers::TronIlqrOptions tron_options() const;
   /// iLQR on the non-smooth cost, `iterations` iterations.
   solvers::IlqrOptions ilqr_options() const;

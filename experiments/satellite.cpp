@@ -4,6 +4,7 @@
 // matrices of Clohessy-Wiltshire, QuadraticCost and L1 control terms.
 #include "experiments/satellite.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -83,8 +84,8 @@ solvers::TronIlqrOptions SatelliteTask::tron_options() const {
   solvers::TronIlqrOptions options;
   options.max_iterations = iterations;
   options.eta_initial = tron_eta;
-  options.eta_decrease = 1.0;
-  options.eta_min = tron_eta;
+  options.eta_decrease = tron_eta_decrease;
+  options.eta_min = std::min(tron_eta_min, tron_eta);
   options.initial_theta = Eigen::Vector2d(0.5, 0.5);
   options.certify = true;
   return options;

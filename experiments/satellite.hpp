@@ -38,6 +38,12 @@ struct SatelliteTask {
   double terminal_weight = 100.0;
   double admm_rho = 1.0;
   double tron_eta = 0.1;
+  /// eta_{k+1} = max(tron_eta_min, tron_eta_decrease * eta_k). The paper keeps eta fixed
+  /// (tron_eta_decrease = 1); a geometric decrease (Algorithm 1's schedule) is the default here
+  /// because with eta fixed the iteration budget ends with near-zeros at 1e-7 instead of exact
+  /// zeros and penetrations of 1e-5 (docs/experiments.md).
+  double tron_eta_decrease = 0.95;
+  double tron_eta_min = 1e-6;
 
   static ClohessyWiltshire model();
   static Eigen::Matrix<double, 6, 1> x0();
@@ -47,7 +53,7 @@ struct SatelliteTask {
   ocp::Problem problem() const;
   /// (1, 1, 1) at every step.
   ocp::ControlTrajectory initial_controls() const;
-  /// Duals 0.5, eta = 0.1 fixed, `iterations` outer iterations, certificate on.
+  /// Duals 0.5, eta from 0.1 (schedule above), `iterations` outer iterations, certificate on.
   solvers::TronIlqrOptions tron_options() const;
   solvers::IlqrOptions ilqr_options() const;
   /// ADMM on all three components, rho = 1.
