@@ -9,7 +9,7 @@
 #include <limits>
 #include <memory>
 
-#include "experiments/model_dynamics.hpp"
+#include "tron/ocp/integrators.hpp"
 #include "tron/ocp/quadratic_cost.hpp"
 
 namespace tron::experiments {
@@ -142,11 +142,10 @@ ocp::Problem DiffDriveTask::problem() const {
   ocp::Cost terminal;
   terminal.set_smooth(std::move(goal_cost));
 
-  DiffDriveModel model;
-  model.dt = dt;
-  model.rk3 = rk3;
-  return ocp::Problem(horizon, start(), std::make_unique<ModelDynamics<DiffDriveModel>>(model),
-                      std::move(stage), std::move(terminal));
+  auto dynamics = ocp::make_continuous_dynamics<3, 2>(
+      DiffDriveKinematics{}, dt, rk3 ? ocp::Integrator::kRk3 : ocp::Integrator::kRk4);
+  return ocp::Problem(horizon, start(), std::move(dynamics), std::move(stage),
+                      std::move(terminal));
 }
 
 ocp::ControlTrajectory DiffDriveTask::initial_controls() const {

@@ -16,18 +16,15 @@
 
 namespace tron::experiments {
 
-/// Continuous unicycle-like kinematics of a differential drive with wheel base 2.58:
+/// Continuous kinematics of a differential drive with wheel base 2.58:
 ///   px' = (vl + vr)/2 cos(h),  py' = (vl + vr)/2 sin(h),  h' = (vr - vl)/2.58,
-/// discretised by one RK4 step (default, as the authors' code) or RK3 (as the paper says).
-struct DiffDriveModel {
-  static constexpr int kStateDim = 3;
-  static constexpr int kControlDim = 2;
-  double dt = 1.0 / 6.0;
+/// scalar-templated for ocp::make_continuous_dynamics (RK4 by default, as the authors' code;
+/// RK3 as the paper says).
+struct DiffDriveKinematics {
   double wheel_base = 2.58;
-  bool rk3 = false;
 
   template <typename Scalar>
-  void derivative(const Eigen::Matrix<Scalar, 3, 1>& x,
+  void operator()(const Eigen::Matrix<Scalar, 3, 1>& x,
                   const Eigen::Matrix<Scalar, 2, 1>& u,
                   Eigen::Matrix<Scalar, 3, 1>& xdot) const {
     using std::cos;
@@ -36,30 +33,6 @@ struct DiffDriveModel {
     xdot(0) = speed * cos(x(2));
     xdot(1) = speed * sin(x(2));
     xdot(2) = (u(1) - u(0)) / wheel_base;
-  }
-
-  template <typename Scalar>
-  void step(const Eigen::Matrix<Scalar, 3, 1>& x,
-            const Eigen::Matrix<Scalar, 2, 1>& u,
-            Eigen::Matrix<Scalar, 3, 1>& x_next) const {
-    using Vec = Eigen::Matrix<Scalar, 3, 1>;
-    Vec k1, k2, k3, k4, y;
-    derivative<Scalar>(x, u, k1);
-    if (rk3) {  // Kutta's third-order method
-      y = x + (0.5 * dt) * k1;
-      derivative<Scalar>(y, u, k2);
-      y = x + dt * (2.0 * k2 - k1);
-      derivative<Scalar>(y, u, k3);
-      x_next = x + (dt / 6.0) * (k1 + 4.0 * k2 + k3);
-      return;
-    }
-    y = x + (0.5 * dt) * k1;
-    derivative<Scalar>(y, u, k2);
-    y = x + (0.5 * dt) * k2;
-    derivative<Scalar>(y, u, k3);
-    y = x + dt * k3;
-    derivative<Scalar>(y, u, k4);
-    x_next = x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
 };
 

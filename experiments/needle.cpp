@@ -8,7 +8,7 @@
 #include <cmath>
 #include <memory>
 
-#include "experiments/model_dynamics.hpp"
+#include "tron/ocp/autodiff.hpp"
 #include "tron/ocp/max_terms.hpp"
 #include "tron/ocp/quadratic_cost.hpp"
 
@@ -86,9 +86,7 @@ ocp::Problem NeedleTask::problem() const {
   ocp::Cost terminal;
   terminal.set_smooth(std::move(terminal_quadratic));
 
-  NeedleModel model;
-  model.dt = dt;
-  return ocp::Problem(horizon, x0, std::make_unique<ModelDynamics<NeedleModel>>(model),
+  return ocp::Problem(horizon, x0, ocp::make_autodiff_dynamics<6, 3>(NeedleModel{dt}),
                       std::move(stage), std::move(terminal));
 }
 

@@ -23,15 +23,14 @@ namespace tron::experiments {
 /// the rotation vector (angle in [0, pi]); every function of an angle is written in its square
 /// with a Taylor branch near 0, so values and derivatives stay exact at zero rotation.
 /// Scalar-templated so that automatic differentiation gives the Jacobians.
+/// Use with ocp::make_autodiff_dynamics<6, 3>(NeedleModel{dt}).
 struct NeedleModel {
-  static constexpr int kStateDim = 6;
-  static constexpr int kControlDim = 3;
   double dt = 0.1;
 
   template <typename Scalar>
-  void step(const Eigen::Matrix<Scalar, 6, 1>& x,
-            const Eigen::Matrix<Scalar, 3, 1>& u,
-            Eigen::Matrix<Scalar, 6, 1>& x_next) const;
+  void operator()(const Eigen::Matrix<Scalar, 6, 1>& x,
+                  const Eigen::Matrix<Scalar, 3, 1>& u,
+                  Eigen::Matrix<Scalar, 6, 1>& x_next) const;
 };
 
 /// The needle task with EXPERIMENTS.md's settings; `iterations` may be lowered for tests.
@@ -114,7 +113,7 @@ Eigen::Matrix<Scalar, 3, 1> cross(const Eigen::Matrix<Scalar, 3, 1>& a,
 }  // namespace detail
 
 template <typename Scalar>
-void NeedleModel::step(const Eigen::Matrix<Scalar, 6, 1>& x,
+void NeedleModel::operator()(const Eigen::Matrix<Scalar, 6, 1>& x,
                        const Eigen::Matrix<Scalar, 3, 1>& u,
                        Eigen::Matrix<Scalar, 6, 1>& x_next) const {
   using std::atan2;
@@ -156,7 +155,8 @@ void NeedleModel::step(const Eigen::Matrix<Scalar, 6, 1>& x,
     factor = (2.0 / nw) * (1.0 - y2 * (1.0 / 3.0 - y2 * (1.0 / 5.0 - y2 / 7.0)));
   } else {
     const Scalar s = sqrt(s2);
-    factor = 2.0 * atan2(s, nw) / s;
+    // Both arguments plain Scalars: picks ocp/autodiff.hpp's allocation-free atan2.
+    factor = 2.0 * atan2(Scalar(s), Scalar(nw)) / s;
   }
   x_next.template tail<3>() = factor * nv;
 }

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "experiments/diffdrive.hpp"
-#include "experiments/model_dynamics.hpp"
+#include "tron/ocp/integrators.hpp"
 #include "tron/testing/derivative_check.hpp"
 
 namespace tron::experiments {
@@ -21,18 +21,22 @@ Eigen::Vector3d exact_arc(const Eigen::Vector3d& x, const Eigen::Vector2d& u, do
           x(1) - v / omega * (std::cos(h1) - std::cos(x(2))), h1};
 }
 
+std::unique_ptr<ocp::Dynamics> dynamics(bool rk3, double dt) {
+  return ocp::make_continuous_dynamics<3, 2>(DiffDriveKinematics{}, dt,
+                                             rk3 ? ocp::Integrator::kRk3 : ocp::Integrator::kRk4);
+}
+
 double local_error(bool rk3, double dt) {
-  DiffDriveModel model;
-  model.dt = dt;
-  model.rk3 = rk3;
   const Eigen::Vector3d x(1.0, -2.0, 0.7);
   const Eigen::Vector2d u(1.5, 3.5);
-  Eigen::Vector3d next;
-  model.step<double>(x, u, next);
+  Eigen::VectorXd next(3);
+  dynamics(rk3, dt)->step(0, x, u, next);
   return (next - exact_arc(x, u, dt)).norm();
 }
 
 TEST(DiffDriveModel, RungeKuttaOrdersAgainstTheExactArc) {
+  // The task's own dynamics are these.
+  EXPECT_EQ(DiffDriveTask{}.problem().state_dim(), 3);
   const double rk4_ratio = local_error(false, 1.0 / 6.0) / local_error(false, 1.0 / 12.0);
   const double rk3_ratio = local_error(true, 1.0 / 6.0) / local_error(true, 1.0 / 12.0);
   EXPECT_NEAR(rk4_ratio, 32.0, 3.0);  // local error O(dt^5)
@@ -46,9 +50,8 @@ TEST(DiffDriveModel, JacobiansMatchCentralDifferences) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (bool rk3 : {false, true}) {
-    DiffDriveModel model;
-    model.rk3 = rk3;
-    const ModelDynamics<DiffDriveModel> dynamics(model);
+    const auto model = dynamics(rk3, 1.0 / 6.0);
+    const ocp::Dynamics& dynamics = *model;
     for (int i = 0; i < 20; ++i) {
       const Eigen::VectorXd x = Eigen::Vector3d(10 * unit(rng), 10 * unit(rng), 4 * unit(rng));
       const Eigen::VectorXd u = Eigen::Vector2d(3 * unit(rng), 3 * unit(rng));

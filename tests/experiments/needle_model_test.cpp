@@ -8,8 +8,8 @@
 #include <Eigen/Geometry>
 #include <random>
 
-#include "experiments/model_dynamics.hpp"
 #include "experiments/needle.hpp"
+#include "tron/ocp/autodiff.hpp"
 #include "tron/testing/derivative_check.hpp"
 
 namespace tron::experiments {
@@ -64,7 +64,7 @@ Eigen::Matrix<double, 6, 1> step(const NeedleModel& model,
                                  const Eigen::Matrix<double, 6, 1>& x,
                                  const Eigen::Vector3d& u) {
   Eigen::Matrix<double, 6, 1> next;
-  model.step<double>(x, u, next);
+  model(x, u, next);
   return next;
 }
 
@@ -113,7 +113,8 @@ TEST(NeedleModel, LongRolloutMatchesMatrixExponentials) {
 
 TEST(NeedleModel, JacobiansMatchCentralDifferences) {
   const NeedleModel model;
-  const ModelDynamics<NeedleModel> dynamics(model);
+  const auto dynamics_ptr = ocp::make_autodiff_dynamics<6, 3>(model);
+  const ocp::Dynamics& dynamics = *dynamics_ptr;
   for (const auto& [x, u] : sample_points()) {
     Eigen::VectorXd next(6);
     Eigen::MatrixXd fx(6, 6), fu(6, 3);

@@ -39,7 +39,7 @@ TEST(Needle, ObjectiveIsTheFormula) {
     expected += 0.5 * du.dot(R.cwiseProduct(du)) + 10.0 * std::abs(u(1, t));
     if (t > 0) expected += barrier(x.head<3>());
     Eigen::Matrix<double, 6, 1> next;
-    model.step<double>(x, Eigen::Vector3d(u.col(t)), next);
+    model(x, Eigen::Vector3d(u.col(t)), next);
     x = next;
   }
   expected += 0.5 * 100.0 * (x - goal).squaredNorm();

@@ -8,7 +8,7 @@
 
 #include <random>
 
-#include "experiments/model_dynamics.hpp"
+#include "tron/ocp/integrators.hpp"
 #include "task_checks.hpp"
 
 namespace tron::experiments {
@@ -43,7 +43,8 @@ TEST(Satellite, StepMatricesEqualAnRk4StepOfTheEquations) {
     for (int j = 0; j < 6; ++j) x(j) = normal(rng);
     for (int j = 0; j < 3; ++j) u(j) = normal(rng);
     Eigen::Matrix<double, 6, 1> next;
-    rk4_step<double, 6, 3>(f, task.dt, x, u, next);
+    const ocp::Discretization<WrittenOut, 6, 3> rk4(f, task.dt, ocp::Integrator::kRk4);
+    rk4(0, x, u, next);
     EXPECT_LT((A * x + B * u - next).cwiseAbs().maxCoeff(), 1e-12 * (1 + next.norm()));
   }
 }
