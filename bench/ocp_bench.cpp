@@ -13,6 +13,7 @@
 #include "tron/ocp/max_terms.hpp"
 #include "tron/ocp/problem.hpp"
 #include "tron/ocp/quadratic_cost.hpp"
+#include "tron/ocp/so3.hpp"
 
 namespace {
 
@@ -186,6 +187,47 @@ void BM_LinearDynamicsLinearize6x3(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LinearDynamicsLinearize6x3);
+
+// The steerable needle's exact SE(3) step, state (p, r), control (v, w, k).
+struct NeedleStep {
+  double dt = 0.1;
+  template <class S>
+  void operator()(const Eigen::Matrix<S, 6, 1>& x,
+                  const Eigen::Matrix<S, 3, 1>& u,
+                  Eigen::Matrix<S, 6, 1>& next) const {
+    const Eigen::Matrix<S, 3, 1> r = x.template tail<3>();
+    Eigen::Matrix<S, 3, 1> phi;
+    phi << u[0] * u[2] * dt, S(0.0), u[1] * dt;
+    const Eigen::Matrix<S, 3, 3> R = so3_exp(r), dR = so3_exp(phi), V = se3_left_jacobian(phi);
+    Eigen::Matrix<S, 3, 3> R_next;
+    Eigen::Matrix<S, 3, 1> dp;
+    for (int i = 0; i < 3; ++i) {
+      dp[i] = V(i, 2) * (u[0] * dt);
+      for (int j = 0; j < 3; ++j) {
+        R_next(i, j) = R(i, 0) * dR(0, j) + R(i, 1) * dR(1, j) + R(i, 2) * dR(2, j);
+      }
+    }
+    const Eigen::Matrix<S, 3, 1> r_next = so3_log(R_next);
+    for (int i = 0; i < 3; ++i) {
+      next[i] = x[i] + R(i, 0) * dp[0] + R(i, 1) * dp[1] + R(i, 2) * dp[2];
+      next[3 + i] = r_next[i];
+    }
+  }
+};
+
+void BM_NeedleSe3Linearize(benchmark::State& state) {
+  const AutoDiffDynamics<NeedleStep, 6, 3> dynamics;
+  Eigen::VectorXd x(6), u(3), next(6);
+  x << 0.1, -0.2, -2.5, 0.3, -0.1, 0.2;
+  u << 0.9, 0.3, 1.0;
+  Eigen::MatrixXd fx(6, 6), fu(6, 3);
+  for (auto _ : state) {
+    dynamics.linearize(0, x, u, next, fx, fu);
+    benchmark::DoNotOptimize(fx.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_NeedleSe3Linearize);
 
 // True objective of a T = 100, 6-state, 3-control linear problem with L1 controls (rollout
 // included), the satellite task's shape.

@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "tron/ocp/so3.hpp"
+
 namespace tron::ocp::test_models {
 
 /// Unicycle: state (px, py, heading), control (speed, turn rate).
@@ -106,6 +108,39 @@ struct ThreePieces {
     g[0] = x[0] * u[0] + sin(x[1]);
     g[1] = u[1] * u[1] * x[2] - S(0.1 * t);
     g[2] = cos(x[0] + u[0] * u[1]) * x[1];
+  }
+};
+
+// The steerable needle's exact step X_{t+1} = X_t expm(U dt), state (p, r), control (v, w, k):
+// body twist angular (v k, 0, w), linear (0, 0, v).
+struct NeedleStep {
+  double dt = 0.1;
+  template <class S>
+  void operator()(const Eigen::Matrix<S, 6, 1>& x,
+                  const Eigen::Matrix<S, 3, 1>& u,
+                  Eigen::Matrix<S, 6, 1>& next) const {
+    Eigen::Matrix<S, 3, 1> r, phi, linear;
+    for (int i = 0; i < 3; ++i) r[i] = x[3 + i];
+    phi[0] = u[0] * u[2] * dt;
+    phi[1] = S(0.0);
+    phi[2] = u[1] * dt;
+    linear[0] = S(0.0);
+    linear[1] = S(0.0);
+    linear[2] = u[0] * dt;
+    const Eigen::Matrix<S, 3, 3> R = so3_exp(r), dR = so3_exp(phi), V = se3_left_jacobian(phi);
+    Eigen::Matrix<S, 3, 3> R_next;
+    Eigen::Matrix<S, 3, 1> dp;
+    for (int i = 0; i < 3; ++i) {
+      dp[i] = V(i, 0) * linear[0] + V(i, 1) * linear[1] + V(i, 2) * linear[2];
+      for (int j = 0; j < 3; ++j) {
+        R_next(i, j) = R(i, 0) * dR(0, j) + R(i, 1) * dR(1, j) + R(i, 2) * dR(2, j);
+      }
+    }
+    const Eigen::Matrix<S, 3, 1> r_next = so3_log(R_next);
+    for (int i = 0; i < 3; ++i) {
+      next[i] = x[i] + R(i, 0) * dp[0] + R(i, 1) * dp[1] + R(i, 2) * dp[2];
+      next[3 + i] = r_next[i];
+    }
   }
 };
 

@@ -161,6 +161,12 @@ TEST(NoAllocation, AutoDiffHotPaths) {
   const AutoDiffSmoothCost<test_models::TerminalCost, 3, 0> terminal;
   const AutoDiffMaxTerm<test_models::ThreePieces, 3, 2, 3> pieces;
   const AutoDiffMaxTerm<test_models::DiscObstacle, 3, 0, 2> hinge_term;
+  const AutoDiffDynamics<test_models::NeedleStep, 6, 3> needle;  // so3_exp, so3_log, V
+  const Eigen::VectorXd x6 = (Eigen::VectorXd(6) << 0.1, 0.2, -0.3, 0.0, 0.0, 0.0).finished();
+  const Eigen::VectorXd x6b = (Eigen::VectorXd(6) << 0.1, 0.2, -0.3, 2.5, 0.4, -1.0).finished();
+  const Eigen::VectorXd u3 = Eigen::Vector3d(0.9, 0.5, 1.0);
+  Eigen::VectorXd next6(6);
+  Eigen::MatrixXd fx6(6, 6), fu6(6, 3);
   const Eigen::VectorXd x = Eigen::Vector3d(0.1, -0.3, 0.5), u = Eigen::Vector2d(0.7, -0.2);
   const Eigen::VectorXd x2 = Eigen::Vector2d(0.4, 0.1), u1 = Eigen::VectorXd::Constant(1, 0.3);
   const Eigen::VectorXd w3 = Eigen::Vector3d(0.2, 0.3, 0.5), w2 = Eigen::Vector2d(0.4, 0.6);
@@ -191,6 +197,9 @@ TEST(NoAllocation, AutoDiffHotPaths) {
     pieces.add_weighted_hessians(t, x, u, w3, lxx, lux, luu);
     hinge_term.jacobians(t, x, u, g2, gx2, gu2);
     hinge_term.add_weighted_hessians(t, x, u, w2, lxx, lux, luu);
+    needle.linearize(t, x6, u3, next6, fx6, fu6);
+    needle.linearize(t, x6b, u3, next6, fx6, fu6);
+    sink += fx6.sum();
     sink += g3.sum() + g2.sum() + next.sum() + fx.sum() + fx2.sum();
   }
   const long allocations = stop_counting_allocations();
