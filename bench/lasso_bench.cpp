@@ -22,13 +22,10 @@ const core::StructuredObjective& paper_lasso() {
 
 void BM_LassoSolve(benchmark::State& state, const char* solver) {
   const core::StructuredObjective& F = paper_lasso();
-  double objective = 0.0;
   for (auto _ : state) {
     const core::SolveResult r = experiments::solve_lasso(F, solver, experiments::LassoSettings{});
-    objective = r.objective;
-    benchmark::DoNotOptimize(objective);
+    benchmark::DoNotOptimize(r.objective);
   }
-  state.counters["objective"] = objective;
 }
 BENCHMARK_CAPTURE(BM_LassoSolve, tron, "tron")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_LassoSolve, newton, "newton")->Unit(benchmark::kMicrosecond);
