@@ -53,7 +53,7 @@ std::string summary_markdown(const std::vector<SummaryRow>& rows) {
   out += "\n";
   for (const SummaryRow& r : rows) {
     out += "| " + r.task + " | " + r.solver + " | " + r.status + " | " +
-           number("%.10g", r.objective) + " | " + number("%.3e", r.time_s) + " | " +
+           number("%.12g", r.objective) + " | " + number("%.3e", r.time_s) + " | " +
            std::to_string(r.outer_iterations) + " | " + std::to_string(r.inner_iterations) +
            " | " + count(r.sparsity, &SparsityCounts::below_1e8) + " | " +
            count(r.sparsity, &SparsityCounts::below_1e6) + " | " +
