@@ -69,11 +69,12 @@ IlqrOptions inner_options(const TronIlqrOptions& options) {
   return inner;
 }
 
-void check_duals(const ocp::Problem& problem, const ocp::DualWeights& duals) {
+void check_duals(const ocp::Problem& problem, const ocp::DualWeights& duals,
+                 const ocp::DualWeights& layout) {
   if (duals.horizon() != problem.horizon() ||
       duals.num_stage_terms() != problem.stage_cost().num_max_terms() ||
       duals.num_terminal_terms() != problem.terminal_cost().num_max_terms() ||
-      duals.flat().size() != ocp::DualWeights(problem).flat().size()) {
+      duals.flat().size() != layout.flat().size()) {
     throw std::invalid_argument("TronIlqr::solve: duals are not sized for the problem");
   }
   if (!duals.flat().allFinite()) {
@@ -157,7 +158,7 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
                      const ocp::DualWeights& duals_in,
                      TrajectoryResult& result) {
   problem_->check_controls(u0);
-  check_duals(*problem_, duals_in);
+  check_duals(*problem_, duals_in, workspace_->initial_duals);
   const Clock::time_point start = Clock::now();
   TronIlqrWorkspace& ws = *workspace_;
   const ocp::Problem& problem = *problem_;

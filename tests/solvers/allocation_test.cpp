@@ -113,3 +113,24 @@ TEST(Allocation, IlqrMinimizeOnTheSmoothedObjectiveAllocatesNothing) {
 
 }  // namespace
 }  // namespace tron::solvers
+
+namespace tron::solvers {
+namespace {
+
+TEST(Allocation, TronSolveWithCertificateAllocatesNothingOnceWarm) {
+  std::mt19937 rng(6);
+  const test::ConvexData d = test::random_convex(rng, 15, 3, 2, 1.0);
+  const ocp::Problem problem = test::make_problem(d);
+  TronIlqr tron(problem);
+  ASSERT_TRUE(tron.certifies());
+  TrajectoryResult result;
+  const Eigen::MatrixXd u0 = Eigen::MatrixXd::Zero(2, 15);
+  tron.solve(u0, result);  // warm-up: sizes the result
+  ASSERT_GT(result.iterations, 2) << result.message;
+  const long count = allocations_in([&] { tron.solve(u0, result); });
+  EXPECT_EQ(count, 0);
+  EXPECT_EQ(result.status, core::Status::kConverged);
+}
+
+}  // namespace
+}  // namespace tron::solvers
