@@ -1,13 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
 // `tron solve PROBLEM.json`: reads a problem of the linear format (docs/problem-format.md),
-// solves it from zero controls with TRON-iLQR (default) or iLQR, prints the iteration log and a
-// brief report, and writes the result file (docs/cli.md). Bad input exits with code 2 before
+// solves it from zero controls with TRON-iLQR (default), iLQR or ADMM, prints the iteration log
+// and a brief report, and writes the result file (docs/cli.md). Bad input exits with code 2 before
 // anything is written.
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "tron/io/linear_problem.hpp"
 #include "tron/io/result_json.hpp"
 #include "tron/ocp/problem.hpp"
+#include "tron/solvers/admm.hpp"
 #include "tron/solvers/ilqr.hpp"
 #include "tron/solvers/trajectory_result.hpp"
 #include "tron/solvers/tron_ilqr.hpp"
@@ -37,16 +39,20 @@ struct SolveSettings {
   double eta_decrease = kUnset;
   double eta_min = kUnset;
   double time_limit_s = kUnset;
+  double rho = kUnset;
   int verbosity = 1;
   bool quiet = false;
 };
 
+/// Builds the solver (bad options or an unsuitable problem throw before anything is printed),
+/// calls `ready`, then solves from zero controls.
 using SolverRun = solvers::TrajectoryResult (*)(const ocp::Problem&,
                                                 const SolveSettings&,
-                                                std::ostream* log);
+                                                std::ostream* log,
+                                                const std::function<void()>& ready);
 
-/// One solver of `--solver`. To add one (e.g. ADMM): write its run function below and fill in
-/// its entry's `run`; an entry with a null `run` is listed but exits with code 2.
+/// One solver of `--solver`. To add one: write its run function below, add an entry here and
+/// its name to the IsMember check; an entry with a null `run` is listed but exits with code 2.
 struct SolverEntry {
   const char* name;
   const char* unavailable_reason;  ///< why `run` is null, else nullptr
@@ -65,7 +71,8 @@ void reject_tron_only_options(const SolveSettings& s, const char* solver) {
 
 solvers::TrajectoryResult run_tron(const ocp::Problem& problem,
                                    const SolveSettings& s,
-                                   std::ostream* log) {
+                                   std::ostream* log,
+                                   const std::function<void()>& ready) {
   solvers::TronIlqrOptions options;
   if (s.max_iterations > 0) options.max_iterations = s.max_iterations;
   if (!std::isnan(s.tolerance)) {
@@ -83,6 +90,7 @@ solvers::TrajectoryResult run_tron(const ocp::Problem& problem,
   options.log = log;
   options.verbosity = s.verbosity;
   solvers::TronIlqr solver(problem, options);
+  ready();
   const ocp::ControlTrajectory u0 =
       ocp::ControlTrajectory::Zero(problem.control_dim(), problem.horizon());
   return solver.solve(u0);
@@ -90,7 +98,8 @@ solvers::TrajectoryResult run_tron(const ocp::Problem& problem,
 
 solvers::TrajectoryResult run_ilqr(const ocp::Problem& problem,
                                    const SolveSettings& s,
-                                   std::ostream* log) {
+                                   std::ostream* log,
+                                   const std::function<void()>& ready) {
   reject_tron_only_options(s, "ilqr");
   solvers::IlqrOptions options;
   if (s.max_iterations > 0) options.max_iterations = s.max_iterations;
@@ -99,15 +108,44 @@ solvers::TrajectoryResult run_ilqr(const ocp::Problem& problem,
   options.log = log;
   options.verbosity = s.verbosity;
   solvers::Ilqr solver(problem, options);
+  ready();
   const ocp::ControlTrajectory u0 =
       ocp::ControlTrajectory::Zero(problem.control_dim(), problem.horizon());
   return solver.solve(u0);
 }
 
+solvers::TrajectoryResult run_admm(const ocp::Problem& problem,
+                                   const SolveSettings& s,
+                                   std::ostream* log,
+                                   const std::function<void()>& ready) {
+  reject_tron_only_options(s, "admm");
+  solvers::AdmmOptions options;
+  if (s.max_iterations > 0) options.max_iterations = s.max_iterations;
+  if (!std::isnan(s.tolerance)) {
+    options.primal_tolerance = s.tolerance;
+    options.dual_tolerance = s.tolerance;
+  }
+  if (!std::isnan(s.rho)) options.rho = s.rho;
+  if (!std::isnan(s.time_limit_s)) options.time_limit_s = s.time_limit_s;
+  options.log = log;
+  options.verbosity = s.verbosity;
+  std::unique_ptr<solvers::Admm> solver;
+  try {
+    solver = std::make_unique<solvers::Admm>(problem, options);
+  } catch (const std::invalid_argument& e) {
+    // ADMM handles L1 costs on controls only: name the file so the user knows why.
+    throw UsageError(s.problem_path + ": --solver admm: " + e.what());
+  }
+  ready();
+  const ocp::ControlTrajectory u0 =
+      ocp::ControlTrajectory::Zero(problem.control_dim(), problem.horizon());
+  return solver->solve(u0);
+}
+
 constexpr SolverEntry kSolvers[] = {
     {"tron", nullptr, &run_tron},
     {"ilqr", nullptr, &run_ilqr},
-    {"admm", "the ADMM solver is not available in this build yet", nullptr},
+    {"admm", nullptr, &run_admm},
 };
 
 const SolverEntry& find_solver(const std::string& name) {
@@ -160,6 +198,9 @@ void print_report(const solvers::TrajectoryResult& r) {
 
 void run_solve(const SolveSettings& s) {
   const SolverEntry& entry = find_solver(s.solver);
+  if (!std::isnan(s.rho) && s.solver != "admm") {
+    throw UsageError("--rho applies to --solver admm only, not " + s.solver);
+  }
   if (entry.run == nullptr) throw UsageError("--solver " + s.solver + ": " + entry.unavailable_reason);
   if (!s.out_path.empty()) check_output_path(s.out_path);
 
@@ -168,8 +209,9 @@ void run_solve(const SolveSettings& s) {
   const ocp::Problem problem = io::to_problem(spec);
 
   std::ostream* log = s.quiet || s.verbosity == 0 ? nullptr : &std::cout;
-  if (!s.quiet) print_header(problem, s.problem_path, entry.name);
-  const solvers::TrajectoryResult result = entry.run(problem, s, log);
+  const solvers::TrajectoryResult result = entry.run(problem, s, log, [&] {
+    if (!s.quiet) print_header(problem, s.problem_path, entry.name);
+  });
   std::cout.flush();
   if (!s.quiet) print_report(result);
 
@@ -190,7 +232,8 @@ void register_solve_command(CLI::App& app) {
   solve->add_option("problem", settings->problem_path, "Problem file (JSON, tron.linear.v1)")
       ->required()
       ->type_name("PROBLEM.json");
-  solve->add_option("--solver", settings->solver, "Solver: tron (default), ilqr or admm")
+  solve->add_option("--solver", settings->solver,
+                    "Solver: tron (default), ilqr or admm (L1 costs on controls only)")
       ->check(CLI::IsMember({"tron", "ilqr", "admm"}))
       ->type_name("NAME");
   solve->add_option("--max-iterations", settings->max_iterations,
@@ -213,6 +256,9 @@ void register_solve_command(CLI::App& app) {
   solve->add_option("--eta-min", settings->eta_min, "tron: floor of the eta schedule")
       ->check(CLI::PositiveNumber)
       ->type_name("ETA");
+  solve->add_option("--rho", settings->rho, "admm: penalty rho of the augmented term (> 0)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("RHO");
   solve->add_option("--time-limit", settings->time_limit_s, "Wall-time budget of the solve, seconds")
       ->check(CLI::PositiveNumber)
       ->type_name("S");

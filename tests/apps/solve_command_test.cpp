@@ -196,13 +196,15 @@ TEST(SolveCommand, RejectsAMissingFile) {
   EXPECT_EQ(run.err.rfind("tron: " + dir + "/nothing.json: cannot read file", 0), 0u) << run.err;
 }
 
-TEST(SolveCommand, AdmmIsNotAvailableYet) {
+TEST(SolveCommand, AdmmRejectsProblemsWithOtherThanL1ControlTerms) {
   const std::string dir = scratch();
   const std::string result = dir + "/result.json";
-  const CliRun run = run_cli("solve '" + kData + "linear_l1.json' --solver admm --out '" + result + "'", dir);
+  const CliRun run =
+      run_cli("solve '" + kData + "linear_example.json' --solver admm --out '" + result + "'", dir);
   EXPECT_EQ(run.code, 2);
-  EXPECT_EQ(run.err.rfind("tron: --solver admm: ", 0), 0u) << run.err;
-  EXPECT_NE(run.err.find("not available"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.rfind("tron: " + kData + "linear_example.json: --solver admm: ", 0), 0u) << run.err;
+  EXPECT_EQ(count_lines(run.err), 1) << run.err;
+  EXPECT_EQ(run.out, "");
   EXPECT_FALSE(exists(result));
 }
 
@@ -211,10 +213,11 @@ TEST(SolveCommand, RejectsBadOptions) {
   const std::string problem = "'" + kData + "linear_tiny.json'";
   for (const char* options : {"--solver newton", "--max-iterations 0", "--tolerance -1",
                               "--eta 0", "--eta-decrease 1.5", "--verbosity 3", "--bogus",
-                              "--time-limit 0"}) {
+                              "--time-limit 0", "--rho 1", "--solver admm --rho 0"}) {
     const CliRun run = run_cli("solve " + problem + " " + options, dir);
     EXPECT_EQ(run.code, 2) << options << "\n" << run.err;
     EXPECT_FALSE(run.err.empty()) << options;
+    EXPECT_EQ(run.out.find("tron solve "), std::string::npos) << options << ": solved anyway";
   }
   const CliRun no_file = run_cli("solve", dir);
   EXPECT_EQ(no_file.code, 2);
@@ -352,6 +355,17 @@ TEST(SolveCommand, QuietPrintsNothingOnSuccess) {
   EXPECT_EQ(s.run.out, "");
   EXPECT_EQ(s.run.err, "");
   EXPECT_EQ(s.file.result.status, core::Status::kConverged);
+}
+
+TEST(SolveCommand, AdmmApproachesTheFistaOptimumOfAnL1ControlProblem) {
+  const std::string dir = scratch();
+  const Solved s = solve_file("linear_l1.json", "--solver admm --quiet", dir);
+  expect_consistent(s);
+  EXPECT_EQ(s.file.result.solver, "admm");
+  const double optimum = ref::objective(s.condensed, ref::fista_l1_controls(s.spec));
+  // ADMM stops on residuals (1e-6), not on a gap: close to the optimum, never below it.
+  EXPECT_LE(relative_gap(s.file.result.objective, optimum), 1e-4);
+  EXPECT_GE(relative_gap(s.file.result.objective, optimum), -1e-10);
 }
 
 TEST(SolveCommand, VerbosityZeroPrintsTheReportWithoutTheLog) {
