@@ -176,6 +176,8 @@ SmoothedObjective::SmoothedObjective(const StructuredObjective& objective)
   grad_.resize(n);
   residual_.resize(n);
   hess_.resize(n, n);
+  G_rows_.resize(n, k);
+  rows_.resize(n);
 }
 
 void SmoothedObjective::set_duals(double eta, const Eigen::VectorXd& log_theta) {
@@ -231,10 +233,36 @@ double SmoothedObjective::evaluate(const Eigen::Ref<const Eigen::VectorXd>& y,
         piece.evaluate(y, nullptr, &hess_);
         hessian->noalias() += lambda[j] * hess_;
       }
-      add_smoothing_curvature(lambda, G, eta_, *hessian, centred_.leftCols(k));
+      add_sparse_curvature(lambda, G, *hessian);
     }
   }
   return value;
+}
+
+void SmoothedObjective::add_sparse_curvature(const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                                             const Eigen::Ref<const Eigen::MatrixXd>& G,
+                                             Eigen::MatrixXd& hessian) const {
+  // The curvature (1/eta) sum_j lambda_j (G_j - gbar)(G_j - gbar)' vanishes on every row (and
+  // column) where all piece gradients are zero, e.g. all but one for an L1 term: work on the
+  // m non-zero rows only, O(m^2 K) instead of O(n^2 K).
+  const Eigen::Index n = G.rows(), k = G.cols();
+  Eigen::Index m = 0;
+  for (Eigen::Index r = 0; r < n; ++r) {
+    if ((G.row(r).array() != 0.0).any()) rows_[m++] = r;
+  }
+  if (m == n) {
+    add_smoothing_curvature(lambda, G, eta_, hessian, centred_.leftCols(k));
+    return;
+  }
+  if (m == 0) return;
+  for (Eigen::Index a = 0; a < m; ++a) G_rows_.row(a).head(k) = G.row(rows_[a]);
+  auto block = hess_.topLeftCorner(m, m);
+  block.setZero();
+  add_smoothing_curvature(lambda, G_rows_.topLeftCorner(m, k), eta_, block,
+                          centred_.topLeftCorner(m, k));
+  for (Eigen::Index b = 0; b < m; ++b) {
+    for (Eigen::Index a = 0; a < m; ++a) hessian(rows_[a], rows_[b]) += block(a, b);
+  }
 }
 
 void SmoothedObjective::weights_at(const Eigen::Ref<const Eigen::VectorXd>& y,

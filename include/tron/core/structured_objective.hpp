@@ -139,6 +139,11 @@ class SmoothedObjective final : public SmoothFunction {
                       double* gradient_norm = nullptr) const;
 
  private:
+  // hessian += the smoothing curvature of one term, restricted to G's non-zero rows.
+  void add_sparse_curvature(const Eigen::Ref<const Eigen::VectorXd>& lambda,
+                            const Eigen::Ref<const Eigen::MatrixXd>& G,
+                            Eigen::MatrixXd& hessian) const;
+
   const StructuredObjective* objective_;
   double eta_ = 1.0;
   const Eigen::VectorXd* log_theta_ = nullptr;
@@ -150,6 +155,8 @@ class SmoothedObjective final : public SmoothFunction {
   mutable Eigen::VectorXd grad_;     // one gradient, n
   mutable Eigen::VectorXd residual_; // stationarity residual, n
   mutable Eigen::MatrixXd hess_;     // one Hessian, n x n
+  mutable Eigen::MatrixXd G_rows_;   // G's non-zero rows, n x max_pieces
+  mutable Eigen::Matrix<Eigen::Index, Eigen::Dynamic, 1> rows_;  // their indices, n
 };
 
 }  // namespace tron::core
