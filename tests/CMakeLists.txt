@@ -17,6 +17,8 @@ function(tron_layer_tests layer)
     TRON_CLI="$<TARGET_FILE:tron_cli>"
     TRON_PYTHON="${Python3_EXECUTABLE}")
   target_compile_options(${layer}_tests PRIVATE ${TRON_WARNINGS})
+  # Several suites run build/tron: building a test binary builds the CLI too.
+  add_dependencies(${layer}_tests tron_cli)
   gtest_discover_tests(${layer}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endfunction()
 
