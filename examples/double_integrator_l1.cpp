@@ -9,7 +9,7 @@
 #include "tron/ocp/max_terms.hpp"
 #include "tron/ocp/problem.hpp"
 #include "tron/ocp/quadratic_cost.hpp"
-#include "tron/solvers/ilqr.hpp"
+#include "tron/solvers/tron_ilqr.hpp"
 
 int main() {
   // Double integrator, 1/2 |u|^2 + |u|_1 per step, 1/2 * 100 |x_T|^2, and x_0 <= 1 as a hinge.
@@ -35,8 +35,11 @@ int main() {
 
   const tron::ocp::ControlTrajectory u0 = tron::ocp::ControlTrajectory::Zero(1, 50);
   std::printf("initial objective %.6f\n", problem.objective(u0));
-  tron::solvers::Ilqr ilqr(problem);
-  const tron::solvers::TrajectoryResult result = ilqr.solve(u0);
+  // Convex and linear: TRON-iLQR's default options stop on a certified relative gap.
+  tron::solvers::TronIlqr solver(problem);
+  const tron::solvers::TrajectoryResult result = solver.solve(u0);
   std::printf("%s\n", result.brief_report().c_str());
+  std::printf("objective %.10f, certified lower bound %.10f, relative gap %.2e\n",
+              result.objective, result.lower_bound, result.gap);
   return result.usable() && problem.is_convex_linear() ? 0 : 1;
 }

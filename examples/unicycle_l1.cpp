@@ -14,6 +14,7 @@
 #include "tron/ocp/problem.hpp"
 #include "tron/ocp/quadratic_cost.hpp"
 #include "tron/solvers/ilqr.hpp"
+#include "tron/solvers/tron_ilqr.hpp"
 
 namespace {
 
@@ -61,7 +62,7 @@ int main() {
   stage.set_smooth(std::make_unique<ocp::QuadraticCost>(Eigen::MatrixXd::Zero(3, 3),
                                                         0.1 * Eigen::MatrixXd::Identity(2, 2)));
   stage.add_max_terms(ocp::l1_controls(Eigen::Vector2d(0.5, 0.5)));
-  stage.add_max_term(ocp::make_autodiff_max_term<3, 0, 2>(DiscObstacle{1.5, 0.6, 0.6, 20.0}));
+  stage.add_max_term(ocp::make_autodiff_max_term<3, 0, 2>(DiscObstacle{1.5, 0.2, 0.6, 20.0}));
 
   // Terminal cost: 50 |x_T - goal|^2.
   const Eigen::Vector3d goal(3.0, 1.0, 0.0);
@@ -73,24 +74,37 @@ int main() {
   const ocp::Problem problem(horizon, Eigen::Vector3d::Zero(), std::move(dynamics),
                              std::move(stage), std::move(terminal));
 
-  // Initial guess: drive straight at 0.5 m/s.
+  // Initial guess: drive straight at 0.5 m/s (through the obstacle).
   ocp::ControlTrajectory u0 = ocp::ControlTrajectory::Zero(2, horizon);
   u0.row(0).setConstant(0.5);
   std::printf("initial objective %.6f\n", problem.objective(u0));
 
-  // iLQR on the non-smooth objective (the paper's baseline: active pieces' derivatives).
-  // TRON-iLQR (tron::solvers::TronIlqr, same construction and solve(u0)) is the solver meant
-  // for this problem: it smooths every max-term and updates the duals.
-  solvers::Ilqr ilqr(problem);
-  const solvers::TrajectoryResult result = ilqr.solve(u0);
+  // TRON-iLQR: every max-term smoothed, iLQR warm-started on the smoothed problem, then the
+  // dual update; 100 outer iterations at a fixed eta.
+  solvers::TronIlqr::Options options;
+  options.max_iterations = 100;
+  options.eta_initial = 0.1;
+  options.eta_decrease = 1.0;
+  solvers::TronIlqr tron_solver(problem, options);
+  const solvers::TrajectoryResult result = tron_solver.solve(u0);
   std::printf("%s\n", result.brief_report().c_str());
 
-  // The reported objective is the true non-smooth one of the rolled-out controls.
-  std::printf("objective recomputed %.6f\n", problem.objective(result.u));
-  int zeros = 0;
-  for (int t = 0; t < horizon; ++t) {
-    for (int i = 0; i < 2; ++i) zeros += std::abs(result.u(i, t)) < 1e-6 ? 1 : 0;
-  }
-  std::printf("controls below 1e-6 in magnitude: %d of %d\n", zeros, 2 * horizon);
+  // The paper's baseline: iLQR on the non-smooth objective (active pieces' derivatives).
+  solvers::Ilqr ilqr(problem);
+  const solvers::TrajectoryResult baseline = ilqr.solve(u0);
+  std::printf("%s\n", baseline.brief_report().c_str());
+
+  // Reported objectives are the true non-smooth ones of the rolled-out controls.
+  std::printf("objective recomputed: tron %.6f, ilqr %.6f\n", problem.objective(result.u),
+              problem.objective(baseline.u));
+  auto zeros = [&](const ocp::ControlTrajectory& u) {
+    int count = 0;
+    for (int t = 0; t < horizon; ++t) {
+      for (int i = 0; i < 2; ++i) count += std::abs(u(i, t)) < 1e-6 ? 1 : 0;
+    }
+    return count;
+  };
+  std::printf("controls below 1e-6 in magnitude: tron %d, ilqr %d of %d\n", zeros(result.u),
+              zeros(baseline.u), 2 * horizon);
   return result.usable() ? 0 : 1;
 }
