@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "experiments/lasso.hpp"
+#include "experiments/trajectory_runs.hpp"
 
 namespace tron::experiments {
 
@@ -18,6 +19,12 @@ const std::vector<Experiment>& experiments() {
   static const std::vector<Experiment> table = {
       {"lasso", "2-D lasso of the paper's Fig. 2: TRON, Newton, subgradient",
        {"tron", "newton", "subgradient"}, &run_lasso},
+      {"diffdrive", "differential drive among 11 obstacles (Fig. 3): TRON, iLQR",
+       {"tron", "tron_paper", "ilqr"}, &run_diffdrive},
+      {"needle", "steerable needle on SE(3) (Fig. 4): TRON, iLQR, ADMM",
+       {"tron", "tron_paper", "ilqr", "admm"}, &run_needle},
+      {"satellite", "satellite rendezvous (Fig. 5): TRON, iLQR, ADMM",
+       {"tron", "tron_paper", "ilqr", "admm"}, &run_satellite},
   };
   return table;
 }

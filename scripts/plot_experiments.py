@@ -21,8 +21,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-COLOURS = {"tron": "tab:blue", "ilqr": "tab:red", "admm": "tab:green"}
-LABELS = {"tron": "TRON", "ilqr": "iLQR", "admm": "ADMM"}
+COLOURS = {"tron": "tab:blue", "tron_paper": "tab:cyan", "ilqr": "tab:red", "admm": "tab:green"}
+LABELS = {"tron": "TRON", "tron_paper": "TRON, fixed eta", "ilqr": "iLQR", "admm": "ADMM"}
 
 # The diff-drive scene (EXPERIMENTS.md section 2; the same numbers as experiments/diffdrive.cpp).
 ROBOT_RADIUS = 1.675
@@ -78,8 +78,8 @@ def plot_path(folder, results):
         ys = [s[1] for s in r["x"]]
         n = len(xs)
         # Lighter earlier, darker later (as the paper's figure).
-        ax.scatter(xs, ys, c=range(n), cmap="Blues" if solver == "tron" else "Reds",
-                   s=6, vmin=-n / 3, vmax=n)
+        cmap = {"tron": "Blues", "tron_paper": "Purples"}.get(solver, "Reds")
+        ax.scatter(xs, ys, c=range(n), cmap=cmap, s=6, vmin=-n / 3, vmax=n)
         ax.plot(xs, ys, color=COLOURS.get(solver, "k"), lw=0.8,
                 label="%s (%.4g)" % (LABELS.get(solver, solver), r["objective"]))
     ax.plot(*START, marker="D", color="k", ms=8, label="start")
@@ -96,7 +96,7 @@ def plot_path(folder, results):
 
 def plot_controls(folder, results, name, title, ylabel, value):
     fig, ax = plt.subplots(figsize=(6, 3.5))
-    for solver in ("tron", "admm"):
+    for solver in ("tron", "tron_paper", "admm"):
         if solver not in results:
             continue
         u = results[solver]["u"]

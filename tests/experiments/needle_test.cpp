@@ -68,3 +68,23 @@ TEST(Needle, CostDerivativesMatchCentralDifferences) {
 
 }  // namespace
 }  // namespace tron::experiments
+
+namespace tron::experiments {
+namespace {
+
+// The bar with the task's full settings (under a second): objective (all 100 steps'
+// |w| counted) at or below 129.04 and at least 90 spin rates below 1e-8.
+TEST(Needle, TronMeetsTheObjectiveAndSparsityBar) {
+  const NeedleTask task;
+  const ocp::Problem problem = task.problem();
+  solvers::TronIlqr tron(problem, task.tron_options());
+  const solvers::TrajectoryResult r = tron.solve(task.initial_controls());
+  EXPECT_NEAR(r.objective, problem.objective(r.u), 1e-12 * r.objective);
+  EXPECT_LE(r.objective, 129.04);
+  int zeros = 0;
+  for (int t = 0; t < task.horizon; ++t) zeros += std::abs(r.u(1, t)) < 1e-8;
+  EXPECT_GE(zeros, 90);
+}
+
+}  // namespace
+}  // namespace tron::experiments

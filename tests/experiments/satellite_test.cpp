@@ -85,3 +85,29 @@ TEST(Satellite, CostDerivativesMatchCentralDifferences) {
 
 }  // namespace
 }  // namespace tron::experiments
+
+namespace tron::experiments {
+namespace {
+
+// The bar with the task's full settings (fast: well under a second): the certified
+// gap, the sparsity, and weak duality bounding every baseline from below.
+TEST(Satellite, TronReachesTheCertifiedOptimumWithExactZeros) {
+  const SatelliteTask task;
+  const ocp::Problem problem = task.problem();
+  solvers::TronIlqr tron(problem, task.tron_options());
+  const solvers::TrajectoryResult r = tron.solve(task.initial_controls());
+  ASSERT_TRUE(std::isfinite(r.gap)) << r.message;
+  EXPECT_LE(r.gap, 1e-6);
+  EXPECT_LE(r.lower_bound, r.objective);
+  EXPECT_NEAR(r.objective, problem.objective(r.u), 1e-12 * r.objective);
+  int zeros = 0;
+  for (Eigen::Index i = 0; i < r.u.size(); ++i) zeros += std::abs(r.u.data()[i]) < 1e-8;
+  EXPECT_GE(zeros, 294);
+  solvers::Admm admm(problem, task.admm_options());
+  EXPECT_GE(admm.solve(task.initial_controls()).objective, r.lower_bound);
+  solvers::Ilqr ilqr(problem, task.ilqr_options());
+  EXPECT_GE(ilqr.solve(task.initial_controls()).objective, r.lower_bound);
+}
+
+}  // namespace
+}  // namespace tron::experiments

@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// One benchmark per trajectory task: TRON with the task's full iteration count from its own
+// initial controls (solve() only; the solver is built once, as a user re-solving would), and the
+// baselines for comparison. Targets on one core: diff drive < 20 ms, needle < 10 ms, satellite
+// < 5 ms (docs/benchmarks.md).
+#include <benchmark/benchmark.h>
+
+#include "experiments/diffdrive.hpp"
+#include "experiments/needle.hpp"
+#include "experiments/satellite.hpp"
+#include "tron/solvers/admm.hpp"
+#include "tron/solvers/ilqr.hpp"
+#include "tron/solvers/tron_ilqr.hpp"
+
+namespace {
+
+using namespace tron;
+
+template <class Task>
+void tron_task(benchmark::State& state) {
+  const Task task;
+  const ocp::Problem problem = task.problem();
+  solvers::TronIlqr solver(problem, task.tron_options());
+  const ocp::ControlTrajectory u0 = task.initial_controls();
+  double objective = 0.0;
+  int iterations = 0, inner = 0;
+  for (auto _ : state) {
+    const solvers::TrajectoryResult r = solver.solve(u0);
+    objective = r.objective;
+    iterations = r.iterations;
+    inner = r.inner_iterations;
+    benchmark::DoNotOptimize(objective);
+  }
+  state.counters["objective"] = objective;
+  state.counters["outer"] = iterations;
+  state.counters["inner"] = inner;
+}
+
+template <class Task>
+void ilqr_task(benchmark::State& state) {
+  const Task task;
+  const ocp::Problem problem = task.problem();
+  solvers::Ilqr solver(problem, task.ilqr_options());
+  const ocp::ControlTrajectory u0 = task.initial_controls();
+  double objective = 0.0;
+  for (auto _ : state) {
+    objective = solver.solve(u0).objective;
+    benchmark::DoNotOptimize(objective);
+  }
+  state.counters["objective"] = objective;
+}
+
+template <class Task>
+void admm_task(benchmark::State& state) {
+  const Task task;
+  const ocp::Problem problem = task.problem();
+  solvers::Admm solver(problem, task.admm_options());
+  const ocp::ControlTrajectory u0 = task.initial_controls();
+  double objective = 0.0;
+  for (auto _ : state) {
+    objective = solver.solve(u0).objective;
+    benchmark::DoNotOptimize(objective);
+  }
+  state.counters["objective"] = objective;
+}
+
+using experiments::DiffDriveTask;
+using experiments::NeedleTask;
+using experiments::SatelliteTask;
+
+BENCHMARK_TEMPLATE(tron_task, DiffDriveTask)->Name("Experiments/DiffDrive/tron")->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(tron_task, NeedleTask)->Name("Experiments/Needle/tron")->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(tron_task, SatelliteTask)->Name("Experiments/Satellite/tron")->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(ilqr_task, DiffDriveTask)->Name("Experiments/DiffDrive/ilqr")->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(ilqr_task, NeedleTask)->Name("Experiments/Needle/ilqr")->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(ilqr_task, SatelliteTask)->Name("Experiments/Satellite/ilqr")->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(admm_task, NeedleTask)->Name("Experiments/Needle/admm")->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(admm_task, SatelliteTask)->Name("Experiments/Satellite/admm")->Unit(benchmark::kMillisecond);
+
+}  // namespace
