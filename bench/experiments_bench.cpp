@@ -6,6 +6,8 @@
 // < 5 ms (docs/benchmarks.md).
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+
 #include "experiments/diffdrive.hpp"
 #include "experiments/needle.hpp"
 #include "experiments/satellite.hpp"
@@ -27,14 +29,15 @@ void tron_task(benchmark::State& state) {
   int iterations = 0, inner = 0;
   for (auto _ : state) {
     const solvers::TrajectoryResult r = solver.solve(u0);
-    objective = r.objective;
+    objective = problem.objective(r.u);
     iterations = r.iterations;
     inner = r.inner_iterations;
     benchmark::DoNotOptimize(objective);
   }
-  state.counters["objective"] = objective;
-  state.counters["outer"] = iterations;
-  state.counters["inner"] = inner;
+  char label[96];
+  std::snprintf(label, sizeof(label), "objective %.8g, %d outer / %d inner", objective,
+                iterations, inner);
+  state.SetLabel(label);
 }
 
 template <class Task>
@@ -48,7 +51,9 @@ void ilqr_task(benchmark::State& state) {
     objective = solver.solve(u0).objective;
     benchmark::DoNotOptimize(objective);
   }
-  state.counters["objective"] = objective;
+  char label[64];
+  std::snprintf(label, sizeof(label), "objective %.8g", objective);
+  state.SetLabel(label);
 }
 
 template <class Task>
@@ -62,7 +67,9 @@ void admm_task(benchmark::State& state) {
     objective = solver.solve(u0).objective;
     benchmark::DoNotOptimize(objective);
   }
-  state.counters["objective"] = objective;
+  char label[64];
+  std::snprintf(label, sizeof(label), "objective %.8g", objective);
+  state.SetLabel(label);
 }
 
 using experiments::DiffDriveTask;
