@@ -1,0 +1,41 @@
+# The `tron` Python module (pybind11): the package is assembled in build/python/tron/ (the
+# pure-Python files copied from python/tron/, the extension built there as tron/_tron*.so), so
+# that PYTHONPATH=build/python makes `import tron` work without installing anything.
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+
+set(TRON_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/tron)
+
+file(GLOB TRON_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+pybind11_add_module(tron_python MODULE NO_EXTRAS ${TRON_PYTHON_SOURCES})
+set_target_properties(tron_python PROPERTIES
+  OUTPUT_NAME _tron
+  LIBRARY_OUTPUT_DIRECTORY ${TRON_PYTHON_PACKAGE_DIR})
+target_include_directories(tron_python PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(tron_python PRIVATE tron tron_io tron_experiments)
+target_compile_options(tron_python PRIVATE ${TRON_WARNINGS})
+
+# The pure-Python part of the package, copied on every build when it changed.
+file(GLOB TRON_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tron/*.py)
+set(copied)
+foreach(file ${TRON_PYTHON_FILES})
+  get_filename_component(name ${file} NAME)
+  add_custom_command(OUTPUT ${TRON_PYTHON_PACKAGE_DIR}/${name}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${TRON_PYTHON_PACKAGE_DIR}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${file} ${TRON_PYTHON_PACKAGE_DIR}/${name}
+    DEPENDS ${file} COMMENT "Copying tron/${name}" VERBATIM)
+  list(APPEND copied ${TRON_PYTHON_PACKAGE_DIR}/${name})
+endforeach()
+add_custom_target(tron_python_files ALL DEPENDS ${copied})
+add_dependencies(tron_python tron_python_files)
+
+# The pytest suite, run by ctest (and so by `make test`). pytest's exit code 5 (no tests
+# collected) is non-zero and so counts as a failure, as it should.
+if(TRON_BUILD_TESTS)
+  add_test(NAME python.pytest
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+    WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(python.pytest PROPERTIES
+    LABELS python
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TRON_CLI=$<TARGET_FILE:tron_cli>;TRON_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()

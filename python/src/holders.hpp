@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// The C++ objects behind the module's Python classes, and the functions that register them.
+// Models and costs are immutable once built; a Problem copies (clones) what it is given.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include "tron/ocp/cost.hpp"
+#include "tron/ocp/dynamics.hpp"
+#include "tron/ocp/problem.hpp"
+
+namespace tron::python {
+
+namespace py = pybind11;
+
+/// tron.Dynamics and the C++ models exposed to Python.
+struct DynamicsHolder {
+  std::shared_ptr<const ocp::Dynamics> model;
+  bool python = false;  ///< calls back into Python
+};
+
+/// tron.SmoothCost and the C++ smooth costs exposed to Python.
+struct SmoothCostHolder {
+  std::shared_ptr<const ocp::SmoothCost> cost;
+  bool python = false;
+};
+
+/// tron.MaxTerm and the C++ max-terms exposed to Python.
+struct MaxTermHolder {
+  std::shared_ptr<const ocp::MaxTerm> term;
+  bool python = false;
+};
+
+/// tron.Cost: a smooth part (possibly a sum) plus max-terms.
+struct CostHolder {
+  ocp::Cost cost;
+  bool python = false;
+};
+
+/// tron.Problem: the C++ problem plus what a Python user wants next to it: a default initial
+/// guess and per-solver option overrides (the experiments' settings).
+struct ProblemHolder {
+  virtual ~ProblemHolder() = default;
+  std::shared_ptr<const ocp::Problem> problem;
+  bool python = false;      ///< some part calls back into Python: solves keep the GIL
+  Eigen::MatrixXd u0;       ///< m x T initial controls (zeros unless set)
+  py::dict solver_options;  ///< {"tron": {...}, "ilqr": {...}} overrides used by tron.solve
+  std::string name;
+};
+
+void bind_models(py::module_& m);
+void bind_problem(py::module_& m);
+void bind_solve(py::module_& m);
+void bind_linear(py::module_& m);
+void bind_experiments(py::module_& m);
+
+/// Builds a ProblemHolder from a C++ problem (no Python callbacks).
+std::shared_ptr<ProblemHolder> make_problem_holder(ocp::Problem problem, std::string name);
+
+}  // namespace tron::python

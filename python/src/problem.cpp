@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// tron.Problem: horizon, x0, dynamics, stage and terminal cost, a default initial guess and the
+// per-solver option overrides tron.solve applies.
+#include <pybind11/stl.h>
+
+#include "arrays.hpp"
+#include "callbacks.hpp"
+#include "holders.hpp"
+
+namespace tron::python {
+
+std::shared_ptr<ProblemHolder> make_problem_holder(ocp::Problem problem, std::string name) {
+  auto holder = std::make_shared<ProblemHolder>();
+  holder->u0 = Eigen::MatrixXd::Zero(problem.control_dim(), problem.horizon());
+  holder->problem = std::make_shared<const ocp::Problem>(std::move(problem));
+  holder->name = std::move(name);
+  return holder;
+}
+
+namespace {
+
+void set_u0(ProblemHolder& p, py::handle u0) {
+  p.u0 = trajectory_from_numpy(u0, "u0", p.problem->horizon(), p.problem->control_dim());
+}
+
+}  // namespace
+
+void bind_problem(py::module_& m) {
+  py::class_<ProblemHolder, std::shared_ptr<ProblemHolder>>(m, "Problem", R"doc(
+A trajectory problem: minimise sum_{t<T} l_t(x_t, u_t) + l_T(x_T) subject to
+x_{t+1} = F_t(x_t, u_t), x_0 = x0, with each cost a smooth part plus max-terms.
+
+Problem(horizon, x0, dynamics, stage_cost, terminal_cost=None, u0=None, name="")
+  dynamics: tron.Dynamics; stage_cost, terminal_cost: tron.Cost (terminal costs see u of shape
+  (0,)); u0: (T, m) default initial controls for tron.solve (zeros if None).)doc")
+      .def(py::init([](int horizon, py::handle x0, std::shared_ptr<DynamicsHolder> dynamics,
+                       std::shared_ptr<CostHolder> stage, std::shared_ptr<CostHolder> terminal,
+                       py::handle u0, std::string name) {
+             if (!dynamics) throw py::type_error("dynamics: expected a tron.Dynamics, got None");
+             if (horizon < 1) throw py::value_error("horizon: must be >= 1, got " + std::to_string(horizon));
+             const Eigen::VectorXd x0v = to_vector(x0, "x0", dynamics->model->state_dim());
+             ocp::Cost stage_cost = stage ? stage->cost : ocp::Cost();
+             ocp::Cost terminal_cost = terminal ? terminal->cost : ocp::Cost();
+             auto holder = make_problem_holder(
+                 ocp::Problem(horizon, x0v, dynamics->model->clone(), std::move(stage_cost),
+                              std::move(terminal_cost)),
+                 std::move(name));
+             holder->python = dynamics->python || (stage && stage->python) ||
+                              (terminal && terminal->python);
+             if (!u0.is_none()) set_u0(*holder, u0);
+             return holder;
+           }),
+           py::arg("horizon"), py::arg("x0"), py::arg("dynamics"), py::arg("stage_cost") = nullptr,
+           py::arg("terminal_cost") = nullptr, py::arg("u0") = py::none(), py::arg("name") = "")
+      .def_property_readonly("horizon", [](const ProblemHolder& p) { return p.problem->horizon(); })
+      .def_property_readonly("state_dim", [](const ProblemHolder& p) { return p.problem->state_dim(); })
+      .def_property_readonly("control_dim", [](const ProblemHolder& p) { return p.problem->control_dim(); })
+      .def_property_readonly("x0", [](const ProblemHolder& p) { return vector_to_numpy(p.problem->x0()); })
+      .def_property("u0", [](const ProblemHolder& p) { return trajectory_to_numpy(p.u0); }, &set_u0,
+                    "Default initial controls (T, m) used by tron.solve when none are given.")
+      .def_property_readonly("name", [](const ProblemHolder& p) { return p.name; })
+      .def_property_readonly("is_python", [](const ProblemHolder& p) { return p.python; },
+                             "True when a part of the problem calls back into Python.")
+      .def_readwrite("solver_options", &ProblemHolder::solver_options,
+                     "Per-solver option overrides applied by tron.solve, e.g. {'tron': {'eta_initial': 0.1}}.")
+      .def("is_convex_linear", [](const ProblemHolder& p) { return p.problem->is_convex_linear(); })
+      .def("rollout", [](const ProblemHolder& p, py::handle u) {
+             const Eigen::MatrixXd uc = trajectory_from_numpy(u, "u", p.problem->horizon(), p.problem->control_dim());
+             Eigen::MatrixXd x;
+             CallbackError::Scope scope;
+             p.problem->rollout(uc, x);
+             CallbackError::rethrow_if_pending();
+             return trajectory_to_numpy(x);
+           }, py::arg("u"), "States x (T+1, n) from rolling controls u (T, m) out from x0.")
+      .def("objective", [](const ProblemHolder& p, py::handle u) {
+             const Eigen::MatrixXd uc = trajectory_from_numpy(u, "u", p.problem->horizon(), p.problem->control_dim());
+             CallbackError::Scope scope;
+             const double f = p.problem->objective(uc);
+             CallbackError::rethrow_if_pending();
+             return f;
+           }, py::arg("u"), "True non-smooth objective of controls u (T, m) (rolled out from x0).")
+      .def("__repr__", [](const ProblemHolder& p) {
+             return "<tron.Problem" + (p.name.empty() ? std::string() : " '" + p.name + "'") +
+                    " T=" + std::to_string(p.problem->horizon()) + " n=" +
+                    std::to_string(p.problem->state_dim()) + " m=" +
+                    std::to_string(p.problem->control_dim()) + ">";
+           });
+}
+
+}  // namespace tron::python

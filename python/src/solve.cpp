@@ -1,0 +1,437 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// tron.solve(problem, solver="tron", u0=None, duals=None, **options) -> tron.Result, the option
+// tables of the solvers, tron.default_options, tron.Result and tron.DualWeights. The GIL is
+// released during the C++ solve unless the problem calls back into Python.
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <optional>
+#include <ostream>
+#include <streambuf>
+
+#include "arrays.hpp"
+#include "callbacks.hpp"
+#include "holders.hpp"
+#include "options.hpp"
+#include "tron/core/status.hpp"
+#include "tron/ocp/dual_weights.hpp"
+#include "tron/solvers/ilqr.hpp"
+#include "tron/solvers/trajectory_result.hpp"
+#include "tron/solvers/tron_ilqr.hpp"
+
+namespace tron::python {
+
+// ---------------------------------------------------------------------------- option readers
+
+int option_int(py::handle value, const std::string& where) {
+  if (py::isinstance<py::bool_>(value) || !py::isinstance<py::int_>(value)) {
+    // numpy integers are not Python ints but index-able.
+    if (!py::isinstance<py::bool_>(value) && PyIndex_Check(value.ptr())) {
+      return py::int_(py::reinterpret_borrow<py::object>(value));
+    }
+    throw py::type_error(where + ": expected an int, got " +
+                         std::string(py::str(py::type::of(value).attr("__name__"))));
+  }
+  return value.cast<int>();
+}
+
+double option_double(py::handle value, const std::string& where) {
+  const bool number = (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value) ||
+                       PyFloat_Check(value.ptr()) || PyIndex_Check(value.ptr()) ||
+                       py::hasattr(value, "__float__")) &&
+                      !py::isinstance<py::bool_>(value) && !py::isinstance<py::str>(value);
+  if (!number) {
+    throw py::type_error(where + ": expected a float, got " +
+                         std::string(py::str(py::type::of(value).attr("__name__"))));
+  }
+  const double v = py::float_(py::reinterpret_borrow<py::object>(value));
+  if (std::isnan(v)) throw py::value_error(where + ": must not be NaN");
+  return v;
+}
+
+bool option_bool(py::handle value, const std::string& where) {
+  if (py::isinstance<py::bool_>(value)) return value.cast<bool>();
+  if (py::hasattr(value, "dtype") && std::string(py::str(value.attr("dtype"))) == "bool") {
+    return py::bool_(py::reinterpret_borrow<py::object>(value));
+  }
+  throw py::type_error(where + ": expected a bool, got " +
+                       std::string(py::str(py::type::of(value).attr("__name__"))));
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------- log and callback
+
+/// A streambuf that writes complete lines to a Python file-like object (sys.stdout by default),
+/// taking the GIL for each line; errors are parked like callback errors.
+class PythonLineBuffer final : public std::streambuf {
+ public:
+  explicit PythonLineBuffer(py::object target) : target_(std::move(target)) {}
+  ~PythonLineBuffer() override {
+    flush_line();
+    py::gil_scoped_acquire gil;
+    target_ = py::object();
+  }
+
+ protected:
+  int_type overflow(int_type ch) override {
+    if (ch == traits_type::eof()) return traits_type::not_eof(ch);
+    line_.push_back(static_cast<char>(ch));
+    if (ch == '\n') flush_line();
+    return ch;
+  }
+  std::streamsize xsputn(const char* s, std::streamsize count) override {
+    for (std::streamsize k = 0; k < count; ++k) overflow(traits_type::to_int_type(s[k]));
+    return count;
+  }
+  int sync() override {
+    flush_line();
+    return 0;
+  }
+
+ private:
+  void flush_line() {
+    if (line_.empty()) return;
+    guarded_call([&] { target_.attr("write")(line_); });
+    line_.clear();
+  }
+
+  py::object target_;
+  std::string line_;
+};
+
+/// The log option: None/False (silent), True (sys.stdout) or an object with write(str).
+struct LogSink {
+  std::unique_ptr<PythonLineBuffer> buffer;
+  std::unique_ptr<std::ostream> stream;
+
+  void set(py::handle value, const std::string& where) {
+    buffer.reset();
+    stream.reset();
+    if (value.is_none() || (py::isinstance<py::bool_>(value) && !value.cast<bool>())) return;
+    py::object target;
+    if (py::isinstance<py::bool_>(value)) {
+      target = py::module_::import("sys").attr("stdout");
+    } else if (py::hasattr(value, "write")) {
+      target = py::reinterpret_borrow<py::object>(value);
+    } else {
+      throw py::type_error(where + ": expected None, a bool or an object with write(str)");
+    }
+    buffer = std::make_unique<PythonLineBuffer>(target);
+    stream = std::make_unique<std::ostream>(buffer.get());
+  }
+};
+
+py::dict record_to_dict(const core::IterationRecord& r) {
+  py::dict d;
+  d["iter"] = r.iteration;
+  d["objective"] = r.objective;
+  d["eta"] = r.eta;
+  d["stationarity"] = r.stationarity;
+  d["inner_iterations"] = r.inner_iterations;
+  d["step_norm"] = r.step_norm;
+  d["time_s"] = r.time_s;
+  d["lower_bound"] = r.lower_bound;
+  d["gap"] = r.gap;
+  d["rho"] = r.rho;
+  d["max_violation"] = r.max_violation;
+  return d;
+}
+
+/// The iteration callback every solve gets: stops the solve when a Python callback failed, and
+/// calls the user's callback(record: dict) -> bool|None (False stops with status user_stop).
+core::IterationCallback make_callback(py::object user) {
+  return [user = std::make_shared<py::object>(std::move(user))](const core::IterationRecord& r) {
+    if (CallbackError::pending()) return false;
+    if (user->is_none()) return true;
+    bool keep_going = true;
+    guarded_call([&] {
+      const py::object answer = (*user)(record_to_dict(r));
+      if (!answer.is_none() && !answer.cast<bool>()) keep_going = false;
+    });
+    return keep_going && !CallbackError::pending();
+  };
+}
+
+/// What a solve needs beyond the Options struct (Python objects kept alive for its duration).
+struct SolveExtras {
+  LogSink log;
+  py::object callback = py::none();
+};
+
+// ---------------------------------------------------------------------------- option tables
+
+template <typename Options, typename T>
+OptionField<Options> int_field(const char* name, T Options::*member) {
+  return {name, [member](Options& o, py::handle v, const std::string& w) { o.*member = option_int(v, w); },
+          [member](const Options& o) -> py::object { return py::int_(o.*member); }};
+}
+
+template <typename Options>
+OptionField<Options> double_field(const char* name, double Options::*member) {
+  return {name, [member](Options& o, py::handle v, const std::string& w) { o.*member = option_double(v, w); },
+          [member](const Options& o) -> py::object { return py::float_(o.*member); }};
+}
+
+template <typename Options>
+OptionField<Options> bool_field(const char* name, bool Options::*member) {
+  return {name, [member](Options& o, py::handle v, const std::string& w) { o.*member = option_bool(v, w); },
+          [member](const Options& o) -> py::object { return py::bool_(o.*member); }};
+}
+
+/// The fields of IlqrOptions except log and callback (shared with TRON's `inner`).
+OptionTable<solvers::IlqrOptions> ilqr_numeric_fields() {
+  using O = solvers::IlqrOptions;
+  return {int_field("max_iterations", &O::max_iterations),
+          double_field("gradient_tolerance", &O::gradient_tolerance),
+          double_field("relative_decrease_tolerance", &O::relative_decrease_tolerance),
+          double_field("time_limit_s", &O::time_limit_s),
+          double_field("regularization_initial", &O::regularization_initial),
+          double_field("regularization_min", &O::regularization_min),
+          double_field("regularization_max", &O::regularization_max),
+          double_field("regularization_increase", &O::regularization_increase),
+          double_field("regularization_decrease", &O::regularization_decrease),
+          double_field("armijo", &O::armijo),
+          double_field("backtrack", &O::backtrack),
+          int_field("max_line_search_steps", &O::max_line_search_steps)};
+}
+
+/// `log`, `verbosity` and `callback`, common to every solver; they write into `extras`.
+template <typename Options>
+void add_reporting_fields(OptionTable<Options>& table, SolveExtras* extras) {
+  table.push_back(int_field("verbosity", &Options::verbosity));
+  table.push_back({"log",
+                   [extras](Options&, py::handle v, const std::string& w) {
+                     if (extras) extras->log.set(v, w);
+                   },
+                   [](const Options&) -> py::object { return py::none(); }});
+  table.push_back({"callback",
+                   [extras](Options&, py::handle v, const std::string& w) {
+                     if (!v.is_none() && !PyCallable_Check(v.ptr())) {
+                       throw py::type_error(w + ": expected a callable or None");
+                     }
+                     if (extras) extras->callback = py::reinterpret_borrow<py::object>(v);
+                   },
+                   [](const Options&) -> py::object { return py::none(); }});
+}
+
+OptionTable<solvers::IlqrOptions> ilqr_fields(SolveExtras* extras) {
+  auto table = ilqr_numeric_fields();
+  add_reporting_fields(table, extras);
+  return table;
+}
+
+OptionTable<solvers::TronIlqrOptions> tron_fields(SolveExtras* extras) {
+  using O = solvers::TronIlqrOptions;
+  OptionTable<O> table = {
+      int_field("max_iterations", &O::max_iterations),
+      double_field("eta_initial", &O::eta_initial),
+      double_field("eta_decrease", &O::eta_decrease),
+      double_field("eta_min", &O::eta_min),
+      {"initial_theta",
+       [](O& o, py::handle v, const std::string& w) {
+         o.initial_theta = v.is_none() ? Eigen::VectorXd() : to_vector(v, w, kAnySize);
+       },
+       [](const O& o) -> py::object {
+         if (o.initial_theta.size() == 0) return py::none();
+         return vector_to_numpy(o.initial_theta);
+       }},
+      double_field("inner_tolerance_initial", &O::inner_tolerance_initial),
+      double_field("inner_tolerance_decrease", &O::inner_tolerance_decrease),
+      double_field("inner_tolerance_min", &O::inner_tolerance_min),
+      int_field("max_inner_iterations", &O::max_inner_iterations),
+      double_field("stationarity_tolerance", &O::stationarity_tolerance),
+      double_field("gap_tolerance", &O::gap_tolerance),
+      bool_field("certify", &O::certify),
+      double_field("time_limit_s", &O::time_limit_s),
+      {"inner",
+       [](O& o, py::handle v, const std::string& w) {
+         if (!py::isinstance<py::dict>(v)) throw py::type_error(w + ": expected a dict of IlqrOptions fields");
+         apply_options(ilqr_numeric_fields(), o.inner, py::reinterpret_borrow<py::dict>(v),
+                       "solve(solver='tron') option 'inner'");
+       },
+       [](const O& o) -> py::object { return options_to_dict(ilqr_numeric_fields(), o.inner); }},
+  };
+  add_reporting_fields(table, extras);
+  return table;
+}
+
+const std::vector<std::string>& solver_names() {
+  static const std::vector<std::string> names = {"tron", "ilqr"};
+  return names;
+}
+
+void check_solver(const std::string& solver) {
+  for (const auto& name : solver_names()) {
+    if (name == solver) return;
+  }
+  std::string valid;
+  for (const auto& name : solver_names()) valid += (valid.empty() ? "'" : ", '") + name + "'";
+  throw py::value_error("solver: unknown solver '" + solver + "' (available: " + valid + ")");
+}
+
+// ---------------------------------------------------------------------------- results
+
+/// tron.Result: a solve's TrajectoryResult with its arrays converted once.
+struct PyResult {
+  solvers::TrajectoryResult result;
+  py::object x, u;
+  py::list history;
+};
+
+py::object duals_or_none(const solvers::TrajectoryResult& r) {
+  if (r.duals.flat().size() == 0 && r.duals.horizon() == 0) return py::none();
+  return py::cast(r.duals);
+}
+
+std::shared_ptr<PyResult> make_result(solvers::TrajectoryResult r) {
+  auto out = std::make_shared<PyResult>();
+  out->x = trajectory_to_numpy(r.x);
+  out->u = trajectory_to_numpy(r.u);
+  for (const auto& record : r.history) out->history.append(record_to_dict(record));
+  out->result = std::move(r);
+  return out;
+}
+
+template <typename Options>
+Options build_options(const OptionTable<Options>& table, const ProblemHolder& problem,
+                      const std::string& solver, const py::dict& kwargs) {
+  Options options;
+  const std::string what = "solve(solver='" + solver + "')";
+  if (problem.solver_options.contains(solver)) {
+    apply_options(table, options, py::reinterpret_borrow<py::dict>(problem.solver_options[py::str(solver)]),
+                  "problem.solver_options['" + solver + "']");
+  }
+  apply_options(table, options, kwargs, what);
+  return options;
+}
+
+std::shared_ptr<PyResult> solve(const ProblemHolder& problem, const std::string& solver,
+                                py::handle u0_arg, py::handle duals_arg, py::kwargs kwargs) {
+  check_solver(solver);
+  const ocp::Problem& p = *problem.problem;
+  const Eigen::MatrixXd u0 =
+      u0_arg.is_none() ? problem.u0 : trajectory_from_numpy(u0_arg, "u0", p.horizon(), p.control_dim());
+  const ocp::DualWeights* duals = nullptr;
+  if (!duals_arg.is_none()) {
+    if (solver != "tron") throw py::type_error("duals: only solver='tron' takes initial duals");
+    duals = &duals_arg.cast<const ocp::DualWeights&>();
+  }
+
+  SolveExtras extras;
+  solvers::TrajectoryResult result;
+  CallbackError::Scope scope;
+  {
+    // Problems without Python parts run without the GIL; the log and callback adaptors take it
+    // when they call Python.
+    std::optional<py::gil_scoped_release> release;
+    if (solver == "tron") {
+      auto options = build_options(tron_fields(&extras), problem, solver, kwargs);
+      options.log = extras.log.stream.get();
+      options.callback = make_callback(extras.callback);
+      if (!problem.python) release.emplace();
+      solvers::TronIlqr tron(p, std::move(options));
+      result = duals ? tron.solve(u0, *duals) : tron.solve(u0);
+    } else {
+      auto options = build_options(ilqr_fields(&extras), problem, solver, kwargs);
+      options.log = extras.log.stream.get();
+      options.callback = make_callback(extras.callback);
+      if (!problem.python) release.emplace();
+      solvers::Ilqr ilqr(p, std::move(options));
+      result = ilqr.solve(u0);
+    }
+  }
+  extras.log.stream.reset();
+  extras.log.buffer.reset();
+  CallbackError::rethrow_if_pending();
+  return make_result(std::move(result));
+}
+
+py::dict default_options(const std::string& solver) {
+  check_solver(solver);
+  if (solver == "tron") return options_to_dict(tron_fields(nullptr), solvers::TronIlqrOptions{});
+  return options_to_dict(ilqr_fields(nullptr), solvers::IlqrOptions{});
+}
+
+}  // namespace
+
+void bind_solve(py::module_& m) {
+  py::class_<ocp::DualWeights>(m, "DualWeights", R"doc(
+TRON's dual weights theta_{t,i} (on the simplex) for every time step t = 0..T (t = T: terminal
+terms) and max-term i, as returned in Result.duals; pass back as solve(..., duals=) to warm start.)doc")
+      .def_property_readonly("horizon", &ocp::DualWeights::horizon)
+      .def("num_terms", &ocp::DualWeights::num_terms, py::arg("t"))
+      .def("theta", [](const ocp::DualWeights& d, int t, int i) {
+             if (t < 0 || t > d.horizon() || i < 0 || i >= d.num_terms(t)) throw py::index_error("(t, i) out of range");
+             return vector_to_numpy(d.theta(t, i));
+           }, py::arg("t"), py::arg("i"), "Weights theta (K,) of term i at step t.")
+      .def("log_theta", [](const ocp::DualWeights& d, int t, int i) {
+             if (t < 0 || t > d.horizon() || i < 0 || i >= d.num_terms(t)) throw py::index_error("(t, i) out of range");
+             return vector_to_numpy(d.log_theta(t, i));
+           }, py::arg("t"), py::arg("i"))
+      .def_property_readonly("flat", [](const ocp::DualWeights& d) { return vector_to_numpy(d.flat()); },
+                             "All log-weights, stage steps first (t-major), then the terminal ones.")
+      .def("to_list", [](const ocp::DualWeights& d) {
+             py::list steps;
+             for (int t = 0; t <= d.horizon(); ++t) {
+               py::list terms;
+               for (int i = 0; i < d.num_terms(t); ++i) terms.append(vector_to_numpy(d.theta(t, i)));
+               steps.append(terms);
+             }
+             return steps;
+           }, "[[theta (K,) for each term] for t in 0..T].");
+
+  py::class_<PyResult, std::shared_ptr<PyResult>>(m, "Result", R"doc(
+The result of tron.solve: trajectory x (T+1, n), controls u (T, m), the true non-smooth objective,
+status (a word such as 'converged'), message, counts, times, history and TRON's duals.)doc")
+      .def_readonly("x", &PyResult::x)
+      .def_readonly("u", &PyResult::u)
+      .def_readonly("history", &PyResult::history, "One dict per outer iteration (row 0 = initial guess).")
+      .def_property_readonly("status", [](const PyResult& r) { return std::string(core::to_string(r.result.status)); })
+      .def_property_readonly("message", [](const PyResult& r) { return r.result.message; })
+      .def_property_readonly("solver", [](const PyResult& r) { return r.result.solver; })
+      .def_property_readonly("objective", [](const PyResult& r) { return r.result.objective; })
+      .def_property_readonly("initial_objective", [](const PyResult& r) { return r.result.initial_objective; })
+      .def_property_readonly("lower_bound", [](const PyResult& r) { return r.result.lower_bound; })
+      .def_property_readonly("gap", [](const PyResult& r) { return r.result.gap; })
+      .def_property_readonly("stationarity", [](const PyResult& r) { return r.result.stationarity; })
+      .def_property_readonly("max_violation", [](const PyResult& r) { return r.result.max_violation; })
+      .def_property_readonly("iterations", [](const PyResult& r) { return r.result.iterations; })
+      .def_property_readonly("inner_iterations", [](const PyResult& r) { return r.result.inner_iterations; })
+      .def_property_readonly("line_search_steps", [](const PyResult& r) { return r.result.line_search_steps; })
+      .def_property_readonly("rejected_steps", [](const PyResult& r) { return r.result.rejected_steps; })
+      .def_property_readonly("time_s", [](const PyResult& r) { return r.result.time_s; })
+      .def_property_readonly("setup_time_s", [](const PyResult& r) { return r.result.setup_time_s; })
+      .def_property_readonly("times", [](const PyResult& r) {
+             py::dict d;
+             d["derivatives_s"] = r.result.times.derivatives_s;
+             d["backward_pass_s"] = r.result.times.backward_pass_s;
+             d["line_search_s"] = r.result.times.line_search_s;
+             d["dual_update_s"] = r.result.times.dual_update_s;
+             return d;
+           })
+      .def_property_readonly("duals", [](const PyResult& r) { return duals_or_none(r.result); },
+                             "TRON's final DualWeights (None for other solvers).")
+      .def_property_readonly("usable", [](const PyResult& r) { return r.result.usable(); })
+      .def("__repr__", [](const PyResult& r) {
+             return "<tron.Result solver=" + r.result.solver + " status=" +
+                    std::string(core::to_string(r.result.status)) + " objective=" +
+                    std::to_string(r.result.objective) + " iterations=" + std::to_string(r.result.iterations) + ">";
+           });
+
+  m.def("solve", &solve, py::arg("problem"), py::arg("solver") = "tron", py::arg("u0") = py::none(),
+        py::arg("duals") = py::none(), R"doc(
+Solves `problem` with `solver` ('tron' or 'ilqr') from controls u0 (T, m) (default
+problem.u0) and, for TRON, optional initial duals (a DualWeights from an earlier result).
+Options are keyword arguments named as the C++ Options fields (see tron.default_options);
+problem.solver_options[solver] supplies defaults first. Unknown names raise TypeError, invalid
+values ValueError. log=True prints the iteration log to sys.stdout (or pass a file-like object);
+callback(record: dict) returning False stops the solve. Exceptions raised in Python callbacks
+stop the solve and are re-raised here.)doc");
+  m.def("default_options", &default_options, py::arg("solver") = "tron",
+        "The default options of a solver as a dict (C++ field names).");
+  m.attr("solvers") = py::cast(solver_names());
+}
+
+}  // namespace tron::python
