@@ -14,6 +14,12 @@
 #include "tron/ocp/dynamics.hpp"
 #include "tron/ocp/problem.hpp"
 
+namespace tron::solvers {
+struct IlqrOptions;
+struct TronIlqrOptions;
+struct AdmmOptions;
+}  // namespace tron::solvers
+
 namespace tron::python {
 
 namespace py = pybind11;
@@ -58,6 +64,13 @@ void bind_problem(py::module_& m);
 void bind_solve(py::module_& m);
 void bind_linear(py::module_& m);
 void bind_experiments(py::module_& m);
+void bind_testing(py::module_& m);
+
+/// Options structs as dicts of their Python-settable fields (log and callback left out): what
+/// problem.solver_options holds for the experiments.
+py::dict options_dict(const solvers::TronIlqrOptions& options);
+py::dict options_dict(const solvers::IlqrOptions& options);
+py::dict options_dict(const solvers::AdmmOptions& options);
 
 /// Builds a ProblemHolder from a C++ problem (no Python callbacks).
 std::shared_ptr<ProblemHolder> make_problem_holder(ocp::Problem problem, std::string name);

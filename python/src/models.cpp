@@ -9,6 +9,9 @@
 #include "arrays.hpp"
 #include "callbacks.hpp"
 #include "holders.hpp"
+#include "tron/ocp/linear_dynamics.hpp"
+#include "tron/ocp/max_terms.hpp"
+#include "tron/ocp/quadratic_cost.hpp"
 
 namespace tron::python {
 
@@ -44,6 +47,14 @@ class SumSmoothCost final : public ocp::SmoothCost {
     }
     return true;
   }
+  std::string validate(int state_dim, int control_dim, int last_step) const override {
+    std::string reasons;
+    for (std::size_t k = 0; k < parts_.size(); ++k) {
+      const std::string reason = parts_[k]->validate(state_dim, control_dim, last_step);
+      if (!reason.empty()) reasons += (reasons.empty() ? "" : "; ") + ("smooth[" + std::to_string(k) + "]: ") + reason;
+    }
+    return reasons;
+  }
   std::unique_ptr<ocp::SmoothCost> clone() const override {
     return std::make_unique<SumSmoothCost>(*this);
   }
@@ -58,6 +69,77 @@ void check_callable(const py::object& f, const char* name, bool optional) {
     throw py::type_error(std::string(name) + ": expected a callable, got " +
                          std::string(py::str(py::type::of(f).attr("__name__"))));
   }
+}
+
+std::shared_ptr<MaxTermHolder> wrap_term(std::unique_ptr<ocp::MaxTerm> term) {
+  auto holder = std::make_shared<MaxTermHolder>();
+  holder->term = std::move(term);
+  return holder;
+}
+
+std::vector<std::shared_ptr<MaxTermHolder>> wrap_terms(std::vector<std::unique_ptr<ocp::MaxTerm>> terms) {
+  std::vector<std::shared_ptr<MaxTermHolder>> out;
+  for (auto& term : terms) out.push_back(wrap_term(std::move(term)));
+  return out;
+}
+
+// An optional (rows x cols) matrix argument: None -> empty.
+Eigen::MatrixXd optional_matrix(py::handle value, const char* name, Eigen::Index rows, Eigen::Index cols) {
+  return value.is_none() ? Eigen::MatrixXd() : to_matrix(value, name, rows, cols);
+}
+
+void bind_cpp_models(py::module_& m) {
+  m.def("LinearDynamics", [](py::handle A, py::handle B, py::handle c) {
+          const Eigen::MatrixXd a = to_matrix(A, "A", kAnySize, kAnySize);
+          const Eigen::MatrixXd b = to_matrix(B, "B", a.rows(), kAnySize);
+          const Eigen::VectorXd cv = c.is_none() ? Eigen::VectorXd() : to_vector(c, "c", a.rows());
+          auto holder = std::make_shared<DynamicsHolder>();
+          holder->model = std::make_shared<ocp::LinearDynamics>(a, b, cv);
+          return holder;
+        }, py::arg("A"), py::arg("B"), py::arg("c") = py::none(),
+        "C++ linear dynamics x_{t+1} = A x_t + B u_t + c: A (n, n), B (n, m), c (n,) or None.");
+  m.def("QuadraticCost", [](py::handle Q, py::handle R, py::handle x_ref, py::handle u_ref, double scale) {
+          const Eigen::MatrixXd q = to_matrix(Q, "Q", kAnySize, kAnySize);
+          std::unique_ptr<ocp::QuadraticCost> cost;
+          if (R.is_none()) {
+            cost = std::make_unique<ocp::QuadraticCost>(q);
+          } else {
+            cost = std::make_unique<ocp::QuadraticCost>(q, to_matrix(R, "R", kAnySize, kAnySize));
+          }
+          if (!x_ref.is_none()) cost->set_state_reference(to_vector(x_ref, "x_ref", q.rows()));
+          if (!u_ref.is_none()) cost->set_control_reference(to_vector(u_ref, "u_ref", cost->control_dim()));
+          cost->set_scale(scale);
+          auto holder = std::make_shared<SmoothCostHolder>();
+          holder->cost = std::move(cost);
+          return holder;
+        }, py::arg("Q"), py::arg("R") = py::none(), py::arg("x_ref") = py::none(),
+        py::arg("u_ref") = py::none(), py::arg("scale") = 1.0,
+        "C++ quadratic cost scale * [(x-x_ref)'Q(x-x_ref) + (u-u_ref)'R(u-u_ref)] (R=None: terminal).");
+  m.def("AffineMaxTerm", [](py::handle ax, py::handle au, py::handle b) {
+          const Eigen::VectorXd bv = to_vector(b, "b", kAnySize);
+          const Eigen::MatrixXd axm = optional_matrix(ax, "ax", bv.size(), kAnySize);
+          const Eigen::MatrixXd aum = optional_matrix(au, "au", bv.size(), kAnySize);
+          return wrap_term(std::make_unique<ocp::AffineMaxTerm>(
+              axm.size() ? Eigen::MatrixXd(axm.transpose()) : Eigen::MatrixXd(0, bv.size()),
+              aum.size() ? Eigen::MatrixXd(aum.transpose()) : Eigen::MatrixXd(0, bv.size()), bv));
+        }, py::arg("ax"), py::arg("au"), py::arg("b"),
+        "C++ max_j (ax[j] @ x + au[j] @ u + b[j]): ax (K, n) or None, au (K, m) or None (terminal), b (K,).");
+  m.def("abs_control", [](int index, double weight) { return wrap_term(ocp::abs_control(index, weight)); },
+        py::arg("index"), py::arg("weight") = 1.0, "C++ max-term weight * |u[index]|.");
+  m.def("abs_state", [](int index, double weight) { return wrap_term(ocp::abs_state(index, weight)); },
+        py::arg("index"), py::arg("weight") = 1.0, "C++ max-term weight * |x[index]|.");
+  m.def("l1_controls", [](py::handle weights) {
+          return wrap_terms(ocp::l1_controls(to_vector(weights, "weights", kAnySize)));
+        }, py::arg("weights"), "C++ max-terms sum_i weights[i] |u[i]| (one per non-zero weight), a list.");
+  m.def("l1_states", [](py::handle weights) {
+          return wrap_terms(ocp::l1_states(to_vector(weights, "weights", kAnySize)));
+        }, py::arg("weights"), "C++ max-terms sum_i weights[i] |x[i]|, a list.");
+  m.def("hinge", [](py::handle ax, py::handle au, double b, double weight) {
+          const Eigen::VectorXd axv = ax.is_none() ? Eigen::VectorXd() : to_vector(ax, "ax", kAnySize);
+          const Eigen::VectorXd auv = au.is_none() ? Eigen::VectorXd() : to_vector(au, "au", kAnySize);
+          return wrap_term(ocp::hinge(axv, auv, b, weight));
+        }, py::arg("ax"), py::arg("au"), py::arg("b") = 0.0, py::arg("weight") = 1.0,
+        "C++ max-term weight * max(0, ax @ x + au @ u + b).");
 }
 
 }  // namespace
@@ -253,6 +335,8 @@ max-terms (a list of MaxTerm).)doc")
       .def_property_readonly("num_max_terms", [](const CostHolder& c) { return c.cost.num_max_terms(); })
       .def_property_readonly("has_smooth", [](const CostHolder& c) { return c.cost.smooth() != nullptr; })
       .def_property_readonly("is_python", [](const CostHolder& c) { return c.python; });
+
+  bind_cpp_models(m);
 }
 
 }  // namespace tron::python

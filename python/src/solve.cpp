@@ -19,6 +19,14 @@
 #include "tron/solvers/ilqr.hpp"
 #include "tron/solvers/trajectory_result.hpp"
 #include "tron/solvers/tron_ilqr.hpp"
+#if __has_include("tron/io/result_json.hpp")
+#include "tron/io/result_json.hpp"
+#define TRON_PYTHON_HAS_RESULT_JSON 1
+#endif
+#if __has_include("tron/solvers/admm.hpp")
+#include "tron/solvers/admm.hpp"
+#define TRON_PYTHON_HAS_ADMM 1
+#endif
 
 namespace tron::python {
 
@@ -257,8 +265,39 @@ OptionTable<solvers::TronIlqrOptions> tron_fields(SolveExtras* extras) {
   return table;
 }
 
+#ifdef TRON_PYTHON_HAS_ADMM
+OptionTable<solvers::AdmmOptions> admm_fields(SolveExtras* extras) {
+  using O = solvers::AdmmOptions;
+  OptionTable<O> table = {
+      int_field("max_iterations", &O::max_iterations),
+      double_field("rho", &O::rho),
+      int_field("max_inner_iterations", &O::max_inner_iterations),
+      double_field("inner_tolerance", &O::inner_tolerance),
+      double_field("primal_tolerance", &O::primal_tolerance),
+      double_field("dual_tolerance", &O::dual_tolerance),
+      bool_field("adaptive_rho", &O::adaptive_rho),
+      double_field("rho_balance", &O::rho_balance),
+      double_field("rho_factor", &O::rho_factor),
+      double_field("time_limit_s", &O::time_limit_s),
+      {"inner",
+       [](O& o, py::handle v, const std::string& w) {
+         if (!py::isinstance<py::dict>(v)) throw py::type_error(w + ": expected a dict of IlqrOptions fields");
+         apply_options(ilqr_numeric_fields(), o.inner, py::reinterpret_borrow<py::dict>(v),
+                       "solve(solver='admm') option 'inner'");
+       },
+       [](const O& o) -> py::object { return options_to_dict(ilqr_numeric_fields(), o.inner); }},
+  };
+  add_reporting_fields(table, extras);
+  return table;
+}
+#endif
+
 const std::vector<std::string>& solver_names() {
+#ifdef TRON_PYTHON_HAS_ADMM
+  static const std::vector<std::string> names = {"tron", "ilqr", "admm"};
+#else
   static const std::vector<std::string> names = {"tron", "ilqr"};
+#endif
   return names;
 }
 
@@ -333,13 +372,22 @@ std::shared_ptr<PyResult> solve(const ProblemHolder& problem, const std::string&
       if (!problem.python) release.emplace();
       solvers::TronIlqr tron(p, std::move(options));
       result = duals ? tron.solve(u0, *duals) : tron.solve(u0);
-    } else {
+    } else if (solver == "ilqr") {
       auto options = build_options(ilqr_fields(&extras), problem, solver, kwargs);
       options.log = extras.log.stream.get();
       options.callback = make_callback(extras.callback);
       if (!problem.python) release.emplace();
       solvers::Ilqr ilqr(p, std::move(options));
       result = ilqr.solve(u0);
+    } else {
+#ifdef TRON_PYTHON_HAS_ADMM
+      auto options = build_options(admm_fields(&extras), problem, solver, kwargs);
+      options.log = extras.log.stream.get();
+      options.callback = make_callback(extras.callback);
+      if (!problem.python) release.emplace();
+      solvers::Admm admm(p, std::move(options));
+      result = admm.solve(u0);
+#endif
     }
   }
   extras.log.stream.reset();
@@ -351,10 +399,33 @@ std::shared_ptr<PyResult> solve(const ProblemHolder& problem, const std::string&
 py::dict default_options(const std::string& solver) {
   check_solver(solver);
   if (solver == "tron") return options_to_dict(tron_fields(nullptr), solvers::TronIlqrOptions{});
+#ifdef TRON_PYTHON_HAS_ADMM
+  if (solver == "admm") return options_to_dict(admm_fields(nullptr), solvers::AdmmOptions{});
+#endif
   return options_to_dict(ilqr_fields(nullptr), solvers::IlqrOptions{});
 }
 
 }  // namespace
+
+namespace {
+py::dict without_reporting(py::dict d) {
+  d.attr("pop")("log", py::none());
+  d.attr("pop")("callback", py::none());
+  return d;
+}
+}  // namespace
+
+py::dict options_dict(const solvers::TronIlqrOptions& options) {
+  return without_reporting(options_to_dict(tron_fields(nullptr), options));
+}
+py::dict options_dict(const solvers::IlqrOptions& options) {
+  return without_reporting(options_to_dict(ilqr_fields(nullptr), options));
+}
+#ifdef TRON_PYTHON_HAS_ADMM
+py::dict options_dict(const solvers::AdmmOptions& options) {
+  return without_reporting(options_to_dict(admm_fields(nullptr), options));
+}
+#endif
 
 void bind_solve(py::module_& m) {
   py::class_<ocp::DualWeights>(m, "DualWeights", R"doc(
@@ -414,6 +485,13 @@ status (a word such as 'converged'), message, counts, times, history and TRON's 
       .def_property_readonly("duals", [](const PyResult& r) { return duals_or_none(r.result); },
                              "TRON's final DualWeights (None for other solvers).")
       .def_property_readonly("usable", [](const PyResult& r) { return r.result.usable(); })
+#ifdef TRON_PYTHON_HAS_RESULT_JSON
+      .def("to_json", [](const PyResult& r) { return io::result_to_json(r.result); },
+           "The result as the JSON text `tron solve --out` writes.")
+      .def("write_json", [](const PyResult& r, py::object path) {
+             io::write_result_json(py::str(py::module_::import("os").attr("fspath")(path)), r.result);
+           }, py::arg("path"), "Writes to_json() to a file atomically, as `tron solve --out` does.")
+#endif
       .def("__repr__", [](const PyResult& r) {
              return "<tron.Result solver=" + r.result.solver + " status=" +
                     std::string(core::to_string(r.result.status)) + " objective=" +

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// tron._testing: small problems built in C++ for the test suite to compare Python-defined ones
+// against. unicycle(): x = (px, py, heading), u = (speed, turn rate), one Euler step
+//   px' = px + dt v cos(h),  py' = py + dt v sin(h),  h' = h + dt w,
+// stage cost u'Ru + sum_i l1_i |u_i|, terminal cost (x - goal)'Q(x - goal).
+#include <pybind11/stl.h>
+
+#include <cmath>
+
+#include "arrays.hpp"
+#include "holders.hpp"
+#include "tron/ocp/max_terms.hpp"
+#include "tron/ocp/quadratic_cost.hpp"
+
+namespace tron::python {
+
+namespace {
+
+/// The unicycle with analytic Jacobians.
+class UnicycleDynamics final : public ocp::Dynamics {
+ public:
+  explicit UnicycleDynamics(double dt) : dt_(dt) {}
+  int state_dim() const override { return 3; }
+  int control_dim() const override { return 2; }
+  void step(int, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
+            Eigen::Ref<Eigen::VectorXd> x_next) const override {
+    x_next(0) = x(0) + dt_ * u(0) * std::cos(x(2));
+    x_next(1) = x(1) + dt_ * u(0) * std::sin(x(2));
+    x_next(2) = x(2) + dt_ * u(1);
+  }
+  void linearize(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                 const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> x_next,
+                 Eigen::Ref<Eigen::MatrixXd> fx, Eigen::Ref<Eigen::MatrixXd> fu) const override {
+    step(t, x, u, x_next);
+    const double c = std::cos(x(2)), s = std::sin(x(2));
+    fx.setIdentity();
+    fx(0, 2) = -dt_ * u(0) * s;
+    fx(1, 2) = dt_ * u(0) * c;
+    fu.setZero();
+    fu(0, 0) = dt_ * c;
+    fu(1, 0) = dt_ * s;
+    fu(2, 1) = dt_;
+  }
+  std::unique_ptr<ocp::Dynamics> clone() const override {
+    return std::make_unique<UnicycleDynamics>(*this);
+  }
+
+ private:
+  double dt_;
+};
+
+}  // namespace
+
+void bind_testing(py::module_& m) {
+  auto t = m.def_submodule("_testing", "Problems built in C++ for the test suite.");
+  t.def("unicycle", [](int horizon, double dt, py::handle x0, py::handle goal, py::handle R,
+                       py::handle Q, py::handle l1_u) {
+         const Eigen::VectorXd x0v = to_vector(x0, "x0", 3);
+         auto stage_quadratic = std::make_unique<ocp::QuadraticCost>(Eigen::MatrixXd::Zero(3, 3),
+                                                                     to_matrix(R, "R", 2, 2));
+         ocp::Cost stage;
+         stage.set_smooth(std::move(stage_quadratic));
+         stage.add_max_terms(ocp::l1_controls(to_vector(l1_u, "l1_u", 2)));
+         auto terminal_quadratic = std::make_unique<ocp::QuadraticCost>(to_matrix(Q, "Q", 3, 3));
+         terminal_quadratic->set_state_reference(to_vector(goal, "goal", 3));
+         ocp::Cost terminal;
+         terminal.set_smooth(std::move(terminal_quadratic));
+         return make_problem_holder(ocp::Problem(horizon, x0v, std::make_unique<UnicycleDynamics>(dt),
+                                                 std::move(stage), std::move(terminal)),
+                                    "unicycle");
+       }, py::arg("horizon"), py::arg("dt"), py::arg("x0"), py::arg("goal"), py::arg("R"),
+       py::arg("Q"), py::arg("l1_u"),
+       "The C++ unicycle: Euler steps, stage u'Ru + l1_u'|u|, terminal (x-goal)'Q(x-goal).");
+}
+
+}  // namespace tron::python
