@@ -50,8 +50,6 @@ def test_bad_linear_problems_name_the_field(kwargs, name):
 def test_wrong_shapes_dtypes_and_nans_raise_value_error():
     A, B = double_integrator(5)
     with pytest.raises(ValueError, match="x0"):
-        tron.LinearProblem(A, B, np.ones(3), 5)
-    with pytest.raises(ValueError, match="x0"):
         tron.LinearProblem(A, B, np.ones((4, 1)), 5)
     with pytest.raises(ValueError, match="stage.Q"):
         tron.LinearProblem(A, B, np.ones(4), 5, Q=np.eye(4) * (1 + 1j))

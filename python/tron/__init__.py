@@ -2,35 +2,42 @@
 # Copyright (c) 2026 the tron authors
 """tron: trajectory optimisation with non-smooth costs (TRON, Vemula & Bagnell).
 
-The C++ library through pybind11: linear problems in the JSON format of the CLI
-(LinearProblem), user-defined nonlinear problems from Python callables (Problem, Dynamics,
-SmoothCost, MaxTerm, Cost), the paper's experiments (tron.experiments) and the solvers
-(tron.solve). See docs/python.md.
+The C++ library through pybind11 (docs/python.md):
+- LinearProblem: the linear problem format of `tron solve` (keyword arguments or JSON);
+- Problem, Dynamics, SmoothCost, MaxTerm, Cost: nonlinear problems from Python callables
+  (derivatives by finite differences unless given), mixed freely with the C++ parts
+  LinearDynamics, QuadraticCost, AffineMaxTerm, abs_control, abs_state, l1_controls,
+  l1_states, hinge;
+- experiments: the paper's tasks as ready problems, and run() to run them like `tron run`;
+- solve(problem, solver="tron", **options) -> Result.
 """
+from . import _tron
 from ._tron import (  # noqa: F401
+    AffineMaxTerm,
     Cost,
     DualWeights,
     Dynamics,
+    LinearDynamics,
     MaxTerm,
     Problem,
+    QuadraticCost,
     Result,
     SmoothCost,
+    abs_control,
+    abs_state,
     default_options,
+    hinge,
+    l1_controls,
+    l1_states,
     solve,
     solvers,
 )
-from . import experiments  # noqa: F401
 
-__all__ = [
-    "Cost",
-    "DualWeights",
-    "Dynamics",
-    "MaxTerm",
-    "Problem",
-    "Result",
-    "SmoothCost",
-    "default_options",
-    "experiments",
-    "solve",
-    "solvers",
-]
+if hasattr(_tron, "LinearProblem"):
+    from ._tron import LinearProblem  # noqa: F401
+if hasattr(_tron, "run"):
+    from ._tron import run  # noqa: F401
+
+from . import experiments  # noqa: F401,E402
+
+__all__ = [name for name in dir() if not name.startswith("_")]
