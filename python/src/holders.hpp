@@ -65,6 +65,7 @@ void bind_solve(py::module_& m);
 void bind_linear(py::module_& m);
 void bind_experiments(py::module_& m);
 void bind_testing(py::module_& m);
+void bind_run(py::module_& m);
 
 /// Options structs as dicts of their Python-settable fields (log and callback left out): what
 /// problem.solver_options holds for the experiments.

@@ -11,4 +11,5 @@ PYBIND11_MODULE(_tron, m) {
   tron::python::bind_linear(m);
   tron::python::bind_experiments(m);
   tron::python::bind_testing(m);
+  tron::python::bind_run(m);
 }

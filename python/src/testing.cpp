@@ -3,13 +3,15 @@
 // tron._testing: small problems built in C++ for the test suite to compare Python-defined ones
 // against. unicycle(): x = (px, py, heading), u = (speed, turn rate), one Euler step
 //   px' = px + dt v cos(h),  py' = py + dt v sin(h),  h' = h + dt w,
-// stage cost u'Ru + sum_i l1_i |u_i|, terminal cost (x - goal)'Q(x - goal).
+// with Jacobians by ocp's automatic differentiation; stage cost u'Ru + sum_i l1_i |u_i|,
+// terminal cost (x - goal)'Q(x - goal).
 #include <pybind11/stl.h>
 
 #include <cmath>
 
 #include "arrays.hpp"
 #include "holders.hpp"
+#include "tron/ocp/autodiff.hpp"
 #include "tron/ocp/max_terms.hpp"
 #include "tron/ocp/quadratic_cost.hpp"
 
@@ -17,37 +19,18 @@ namespace tron::python {
 
 namespace {
 
-/// The unicycle with analytic Jacobians.
-class UnicycleDynamics final : public ocp::Dynamics {
- public:
-  explicit UnicycleDynamics(double dt) : dt_(dt) {}
-  int state_dim() const override { return 3; }
-  int control_dim() const override { return 2; }
-  void step(int, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
-            Eigen::Ref<Eigen::VectorXd> x_next) const override {
-    x_next(0) = x(0) + dt_ * u(0) * std::cos(x(2));
-    x_next(1) = x(1) + dt_ * u(0) * std::sin(x(2));
-    x_next(2) = x(2) + dt_ * u(1);
+/// The unicycle step, written once for any scalar (derivatives by ocp's autodiff).
+struct UnicycleStep {
+  double dt;
+  template <class S>
+  void operator()(const Eigen::Matrix<S, 3, 1>& x, const Eigen::Matrix<S, 2, 1>& u,
+                  Eigen::Matrix<S, 3, 1>& x_next) const {
+    using std::cos;
+    using std::sin;
+    x_next(0) = x(0) + dt * u(0) * cos(x(2));
+    x_next(1) = x(1) + dt * u(0) * sin(x(2));
+    x_next(2) = x(2) + dt * u(1);
   }
-  void linearize(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
-                 const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> x_next,
-                 Eigen::Ref<Eigen::MatrixXd> fx, Eigen::Ref<Eigen::MatrixXd> fu) const override {
-    step(t, x, u, x_next);
-    const double c = std::cos(x(2)), s = std::sin(x(2));
-    fx.setIdentity();
-    fx(0, 2) = -dt_ * u(0) * s;
-    fx(1, 2) = dt_ * u(0) * c;
-    fu.setZero();
-    fu(0, 0) = dt_ * c;
-    fu(1, 0) = dt_ * s;
-    fu(2, 1) = dt_;
-  }
-  std::unique_ptr<ocp::Dynamics> clone() const override {
-    return std::make_unique<UnicycleDynamics>(*this);
-  }
-
- private:
-  double dt_;
 };
 
 }  // namespace
@@ -66,7 +49,7 @@ void bind_testing(py::module_& m) {
          terminal_quadratic->set_state_reference(to_vector(goal, "goal", 3));
          ocp::Cost terminal;
          terminal.set_smooth(std::move(terminal_quadratic));
-         return make_problem_holder(ocp::Problem(horizon, x0v, std::make_unique<UnicycleDynamics>(dt),
+         return make_problem_holder(ocp::Problem(horizon, x0v, ocp::make_autodiff_dynamics<3, 2>(UnicycleStep{dt}),
                                                  std::move(stage), std::move(terminal)),
                                     "unicycle");
        }, py::arg("horizon"), py::arg("dt"), py::arg("x0"), py::arg("goal"), py::arg("R"),

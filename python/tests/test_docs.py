@@ -2,6 +2,7 @@
 # Copyright (c) 2026 the tron authors
 """docs/python.md's examples run as written: every ```python block, in order, in one namespace
 (so the documented example is complete and stays true)."""
+import linecache
 import re
 
 from conftest import SOURCE_DIR
@@ -17,7 +18,10 @@ def test_python_md_examples_run(capsys):
     assert len(blocks) >= 4, "docs/python.md lost its examples"
     namespace = {"__name__": "docs_python_md"}
     for k, block in enumerate(blocks):
-        exec(compile(block, f"docs/python.md[block {k}]", "exec"), namespace)
+        name = f"docs/python.md[block {k}]"
+        # Registered so that a failing example shows its source line in the traceback.
+        linecache.cache[name] = (len(block), None, block.splitlines(True), name)
+        exec(compile(block, name, "exec"), namespace)
     out = capsys.readouterr().out
     assert "tron.Result" in out
     assert "stage.Q" in out and "max_iteration" in out

@@ -38,3 +38,22 @@ def test_nonlinear_tasks_build_and_improve(name):
     result = tron.solve(problem)
     assert result.usable and result.iterations <= 5
     assert result.objective <= problem.objective(problem.u0)
+
+
+def test_run_writes_what_the_cli_writes(cli, tmp_path):
+    import json
+    import subprocess
+    rows = tron.run("satellite", solvers=["tron"], out=str(tmp_path / "py"), quick=True,
+                    figures=False, progress=False)
+    assert [(r["task"], r["solver"]) for r in rows] == [("satellite", "tron")]
+    written = json.loads((tmp_path / "py" / "satellite" / "tron.json").read_text())
+    assert written["objective"] == rows[0]["objective"]
+    assert (tmp_path / "py" / "summary.md").exists()
+    run = subprocess.run([str(cli), "run", "satellite", "--solver", "tron", "--quick", "--no-figures",
+                          "--quiet", "--out", str(tmp_path / "cli")], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    expected = json.loads((tmp_path / "cli" / "satellite" / "tron.json").read_text())
+    assert expected["objective"] == written["objective"]
+    assert expected["u"] == written["u"]
+    with pytest.raises(ValueError, match="experiment"):
+        tron.run("nonsense", out=str(tmp_path / "x"))
