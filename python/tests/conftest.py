@@ -23,6 +23,20 @@ def cli():
     return CLI
 
 
+def cli_has(subcommand, option):
+    """True when `tron SUBCOMMAND --help` lists OPTION (parts of the CLI land separately)."""
+    import subprocess
+    if not CLI.exists():
+        return False
+    run = subprocess.run([str(CLI), subcommand, "--help"], capture_output=True, text=True)
+    return option in run.stdout
+
+
+def has_experiment(name):
+    import tron
+    return hasattr(tron.experiments, name)
+
+
 def double_integrator(horizon=20, dt=0.1):
     """A, B of a 2-d double integrator (n = 4, m = 2), exactly discretised."""
     A = np.eye(4)

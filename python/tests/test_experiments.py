@@ -5,8 +5,13 @@ import numpy as np
 import pytest
 
 import tron
+from conftest import has_experiment
+
+needs_satellite = pytest.mark.skipif(not has_experiment("satellite"),
+                                     reason="this build has no satellite experiment")
 
 
+@needs_satellite
 def test_satellite_is_the_convex_task_with_its_settings():
     sat = tron.experiments.satellite()
     assert (sat.horizon, sat.state_dim, sat.control_dim) == (100, 6, 3)
@@ -16,6 +21,7 @@ def test_satellite_is_the_convex_task_with_its_settings():
     assert sat.solver_options["tron"]["max_iterations"] == 300
 
 
+@needs_satellite
 def test_satellite_solve_is_certified_and_the_options_override():
     sat = tron.experiments.satellite(iterations=300)
     result = tron.solve(sat, gap_tolerance=1e-6)
@@ -33,6 +39,8 @@ def test_satellite_solve_is_certified_and_the_options_override():
 
 @pytest.mark.parametrize("name", ["needle", "diffdrive"])
 def test_nonlinear_tasks_build_and_improve(name):
+    if not has_experiment(name):
+        pytest.skip(f"this build has no {name} experiment")
     problem = getattr(tron.experiments, name)(horizon=30, iterations=5)
     assert problem.horizon == 30 and not problem.is_python
     result = tron.solve(problem)
@@ -40,6 +48,7 @@ def test_nonlinear_tasks_build_and_improve(name):
     assert result.objective <= problem.objective(problem.u0)
 
 
+@needs_satellite
 def test_run_writes_what_the_cli_writes(cli, tmp_path):
     import json
     import subprocess

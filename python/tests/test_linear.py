@@ -9,7 +9,10 @@ import numpy as np
 import pytest
 
 import tron
-from conftest import condensed, double_integrator
+from conftest import cli_has, condensed, double_integrator
+
+needs_cli_solve = pytest.mark.skipif(not cli_has("solve", "--out"),
+                                     reason="this build's `tron solve` does not read problem files yet")
 
 T = 20
 
@@ -101,6 +104,7 @@ def test_json_round_trip_gives_the_same_problem():
     np.testing.assert_array_equal(again.stage["R"], 0.1 * np.eye(2))
 
 
+@needs_cli_solve
 def test_python_and_cli_results_are_identical(cli, tmp_path):
     problem = l1_problem(max_terms=[[{"ax": [0, 0, 1, 0], "b": -0.5}, {"b": 0.0}]])
     path = tmp_path / "problem.json"
@@ -129,6 +133,7 @@ def test_python_and_cli_results_are_identical(cli, tmp_path):
     assert tron.solve(problem).objective == result.objective
 
 
+@needs_cli_solve
 def test_cli_and_python_reject_bad_problems_with_the_same_message(cli, tmp_path):
     A, B = double_integrator(T)
     with pytest.raises(ValueError) as python_error:

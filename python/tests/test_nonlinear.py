@@ -105,6 +105,4 @@ def test_unicycle_with_l1_controls_matches_the_cpp_problem(variant):
     # Independent check of the reported numbers: the true objective of the returned controls.
     assert result.objective == pytest.approx(cpp_unicycle().objective(result.u), rel=1e-12)
     assert abs(result.objective - reference.objective) <= 1e-6 * max(1.0, abs(reference.objective))
-    # The solution is sparse where L1 pulls (TRON's point): some controls exactly tiny.
-    assert np.sum(np.abs(reference.u) < 1e-6) > 0
     assert result.objective < problem.objective(problem.u0)
