@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// The differential-drive task (paper section 6.2, EXPERIMENTS.md section 2): a circular robot
+// (radius 1.675) drives from (0, -25) to (0, 25) among 11 round obstacles and 4 walls; each
+// obstacle or wall is a hinge max(0, -rho nu d_i(x)) on its signed distance d_i, so the cost is
+// zero off the obstacles and grows linearly with penetration.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
+
+#include "tron/ocp/problem.hpp"
+#include "tron/solvers/ilqr.hpp"
+#include "tron/solvers/tron_ilqr.hpp"
+
+namespace tron::experiments {
+
+/// Continuous kinematics of a differential drive with wheel base 2.58:
+///   px' = (vl + vr)/2 cos(h),  py' = (vl + vr)/2 sin(h),  h' = (vr - vl)/2.58,
+/// scalar-templated for ocp::make_continuous_dynamics (RK4 by default, as the authors' code;
+/// RK3 as the paper says).
+struct DiffDriveKinematics {
+  double wheel_base = 2.58;
+
+  template <typename Scalar>
+  void operator()(const Eigen::Matrix<Scalar, 3, 1>& x,
+                  const Eigen::Matrix<Scalar, 2, 1>& u,
+                  Eigen::Matrix<Scalar, 3, 1>& xdot) const {
+    using std::cos;
+    using std::sin;
+    const Scalar speed = 0.5 * (u(0) + u(1));
+    xdot(0) = speed * cos(x(2));
+    xdot(1) = speed * sin(x(2));
+    xdot(2) = (u(1) - u(0)) / wheel_base;
+  }
+};
+
+/// A round obstacle (centre, radius) of the scene.
+struct Obstacle {
+  Eigen::Vector2d centre;
+  double radius;
+};
+
+/// The diff-drive task with EXPERIMENTS.md's settings; `iterations` may be lowered for tests.
+struct DiffDriveTask {
+  int horizon = 150;
+  double dt = 1.0 / 6.0;
+  bool rk3 = false;
+  /// Outer iterations of TRON and iterations of the iLQR baseline (EXPERIMENTS.md: 200).
+  int iterations = 200;
+  double robot_radius = 1.675;
+  double rho = 10.0;
+  double nu = 1.0;
+  double tron_eta = 1.0;
+  /// eta_{k+1} = max(tron_eta_min, tron_eta_decrease * eta_k). The paper keeps eta fixed
+  /// (tron_eta_decrease = 1); a geometric decrease (Algorithm 1's schedule) is the default here
+  /// because with eta fixed the iteration budget ends with near-zeros at 1e-7 instead of exact
+  /// zeros and penetrations of 1e-5 (docs/experiments.md).
+  double tron_eta_decrease = 0.95;
+  double tron_eta_min = 1e-6;
+  /// Walls: the free box is [x_min, x_max] x [y_min, y_max].
+  double x_min = -20.0, x_max = 20.0, y_min = -30.0, y_max = 30.0;
+
+  /// The 11 obstacles of radius 2.
+  static std::vector<Obstacle> obstacles();
+  /// Start (0, -25, pi) and goal (0, 25, pi).
+  static Eigen::Vector3d start();
+  static Eigen::Vector3d goal();
+
+  /// min sum_{t<T} [ (u_t - ubar)'R(u_t - ubar) + sum_{15 terms} max(0, -rho nu d_i(x_t)) ]
+  ///     + (x_T - g)'Q(x_T - g),  Q = 30 I, R = 0.6 I, ubar = (2.5, 2.5).
+  ocp::Problem problem() const;
+  /// Zero controls.
+  ocp::ControlTrajectory initial_controls() const;
+  /// Duals (0.9, 0.1) on (0, -rho nu d), eta from 1 (schedule above), `iterations` outer
+  /// iterations.
+  solvers::TronIlqrOptions tron_options() const;
+  /// iLQR on the non-smooth cost, `iterations` iterations.
+  solvers::IlqrOptions ilqr_options() const;
+
+  /// Smallest signed clearance over x_1..x_T of the path (n x (T+1)) to every obstacle and
+  /// wall (negative = penetration).
+  double min_clearance(const ocp::StateTrajectory& x) const;
+};
+
+}  // namespace tron::experiments
