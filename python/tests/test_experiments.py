@@ -48,21 +48,22 @@ def test_nonlinear_tasks_build_and_improve(name):
     assert result.objective <= problem.objective(problem.u0)
 
 
-@needs_satellite
 def test_run_writes_what_the_cli_writes(cli, tmp_path):
     import json
     import subprocess
-    rows = tron.run("satellite", solvers=["tron"], out=str(tmp_path / "py"), quick=True,
+    rows = tron.run("lasso", solvers=["tron"], out=str(tmp_path / "py"), quick=True,
                     figures=False, progress=False)
-    assert [(r["task"], r["solver"]) for r in rows] == [("satellite", "tron")]
-    written = json.loads((tmp_path / "py" / "satellite" / "tron.json").read_text())
+    assert [(r["task"], r["solver"]) for r in rows] == [("lasso", "tron")]
+    written = json.loads((tmp_path / "py" / "lasso" / "tron.json").read_text())
     assert written["objective"] == rows[0]["objective"]
     assert (tmp_path / "py" / "summary.md").exists()
-    run = subprocess.run([str(cli), "run", "satellite", "--solver", "tron", "--quick", "--no-figures",
+    run = subprocess.run([str(cli), "run", "lasso", "--solver", "tron", "--quick", "--no-figures",
                           "--quiet", "--out", str(tmp_path / "cli")], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
-    expected = json.loads((tmp_path / "cli" / "satellite" / "tron.json").read_text())
+    expected = json.loads((tmp_path / "cli" / "lasso" / "tron.json").read_text())
     assert expected["objective"] == written["objective"]
-    assert expected["u"] == written["u"]
+    assert expected["iterations"] == written["iterations"]
     with pytest.raises(ValueError, match="experiment"):
         tron.run("nonsense", out=str(tmp_path / "x"))
+    with pytest.raises(ValueError, match="solver"):
+        tron.run("lasso", solvers=["nonsense"], out=str(tmp_path / "x"))
