@@ -7,7 +7,7 @@ CMAKE_FLAGS ?=
 PYTHON ?= /usr/bin/python3
 RESULTS ?= results
 
-.PHONY: all build deps test demo bench check-sanitize clean format
+.PHONY: all build deps test demo bench check-sanitize fuzz clean format
 
 all: build
 
@@ -37,6 +37,11 @@ check-sanitize: deps
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer targets (tests/fuzz/): each runs FUZZ_SECONDS seconds; installs clang if missing.
+FUZZ_SECONDS ?= 60
+fuzz:
+	JOBS=$(JOBS) bash tests/fuzz/run.sh $(FUZZ_SECONDS)
 
 bench: deps
 	$(MAKE) build
