@@ -8,12 +8,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <limits>
 #include <memory>
 #include <string>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "tron/io/linear_problem.hpp"
 #include "tron/io/result_json.hpp"
 #include "tron/ocp/problem.hpp"
@@ -82,6 +84,7 @@ solvers::TrajectoryResult run_tron(const ocp::Problem& problem,
   if (!std::isnan(s.time_limit_s)) options.time_limit_s = s.time_limit_s;
   options.log = log;
   options.verbosity = s.verbosity;
+  options.callback = stop_on_interrupt();
   solvers::TronIlqr solver(problem, options);
   const ocp::ControlTrajectory u0 =
       ocp::ControlTrajectory::Zero(problem.control_dim(), problem.horizon());
@@ -98,6 +101,7 @@ solvers::TrajectoryResult run_ilqr(const ocp::Problem& problem,
   if (!std::isnan(s.time_limit_s)) options.time_limit_s = s.time_limit_s;
   options.log = log;
   options.verbosity = s.verbosity;
+  options.callback = stop_on_interrupt();
   solvers::Ilqr solver(problem, options);
   const ocp::ControlTrajectory u0 =
       ocp::ControlTrajectory::Zero(problem.control_dim(), problem.horizon());
@@ -169,7 +173,12 @@ void run_solve(const SolveSettings& s) {
 
   std::ostream* log = s.quiet || s.verbosity == 0 ? nullptr : &std::cout;
   if (!s.quiet) print_header(problem, s.problem_path, entry.name);
-  const solvers::TrajectoryResult result = entry.run(problem, s, log);
+  // Ctrl-C stops the solver at the end of its iteration; the best result is still reported
+  // and written (status interrupted), then the command exits with 130 (apps/interrupt.hpp).
+  InterruptScope interrupt_scope;
+  solvers::TrajectoryResult result = entry.run(problem, s, log);
+  result.status = interrupted_status(result.status);
+  if (result.status == core::Status::kInterrupted) result.message = "interrupted (SIGINT); " + result.message;
   std::cout.flush();
   if (!s.quiet) print_report(result);
 
@@ -178,6 +187,10 @@ void run_solve(const SolveSettings& s) {
     extras.strings.emplace_back("problem", s.problem_path);
     io::write_result_json(s.out_path, result, extras);
     if (!s.quiet) std::cout << "wrote       " << s.out_path << "\n";
+  }
+  if (result.status == core::Status::kInterrupted) {
+    std::cout.flush();
+    std::exit(kInterruptedExitCode);
   }
 }
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
 // SIGINT handling of `tron solve` (apps/interrupt.hpp): build/tron is started on a long
-// problem, interrupted once it has printed its first iterations, and must stop at the end of
+// problem, interrupted once it is solving, and must stop at the end of
 // the current iteration, write the best result so far with status "interrupted" (its objective
 // the true objective of its controls) and exit with code 130. A second SIGINT exits at once.
 #include <fcntl.h>
@@ -58,7 +58,7 @@ struct Child {
   int stdout_fd = -1;
 };
 
-// Starts `tron solve problem --out result --tolerance 0 --max-iterations 100000` with stdout on
+// Starts `tron solve problem --out result --tolerance 1e-300 --max-iterations 100000` with stdout on
 // a pipe.
 Child start_solve(const std::string& problem, const std::string& result) {
   int pipe_fds[2];
@@ -70,7 +70,7 @@ Child start_solve(const std::string& problem, const std::string& result) {
     close(pipe_fds[0]);
     close(pipe_fds[1]);
     execl(TRON_CLI, TRON_CLI, "solve", problem.c_str(), "--out", result.c_str(), "--tolerance",
-          "0", "--max-iterations", "100000", static_cast<char*>(nullptr));
+          "1e-300", "--max-iterations", "100000", static_cast<char*>(nullptr));
     _exit(127);
   }
   close(pipe_fds[1]);
@@ -78,32 +78,26 @@ Child start_solve(const std::string& problem, const std::string& result) {
   return child;
 }
 
-// Reads the child's stdout until `rows` iteration rows (lines starting with an iteration
-// number) were printed or `timeout_s` passed. Returns what was read.
-std::string wait_for_rows(int fd, int rows, double timeout_s) {
+// Reads the child's stdout until it contains `marker` (the header `tron solve ...`, flushed
+// before the solve starts) or `timeout_s` passed, then gives the solve `settle_s` seconds to
+// run its first iterations (the iteration rows themselves sit in stdout's pipe buffer).
+std::string wait_for_start(int fd, const std::string& marker, double timeout_s, double settle_s) {
   std::string out;
   const Clock::time_point start = Clock::now();
   fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
-  int seen = 0;
-  while (seen < rows &&
+  while (out.find(marker) == std::string::npos &&
          std::chrono::duration<double>(Clock::now() - start).count() < timeout_s) {
     char buffer[4096];
     const ssize_t n = read(fd, buffer, sizeof buffer);
     if (n > 0) {
       out.append(buffer, static_cast<std::size_t>(n));
-      seen = 0;
-      std::istringstream lines(out);
-      for (std::string line; std::getline(lines, line);) {
-        std::istringstream fields(line);
-        int iteration = -1;
-        if (fields >> iteration && iteration >= 0) ++seen;
-      }
     } else if (n == 0) {
       break;  // the child closed stdout (exited)
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
+  std::this_thread::sleep_for(std::chrono::duration<double>(settle_s));
   return out;
 }
 
@@ -130,7 +124,7 @@ TEST(Sigint, SolveWritesTheBestResultWithStatusInterrupted) {
 
   Child child = start_solve(problem_path, result_path);
   ASSERT_GT(child.pid, 0);
-  const std::string log = wait_for_rows(child.stdout_fd, 3, 60.0);  // header, rows 0 and 1
+  const std::string log = wait_for_start(child.stdout_fd, "tron solve", 60.0, 1.5);
   ASSERT_EQ(kill(child.pid, SIGINT), 0);
   const int code = wait_exit(child.pid, 60.0);
   close(child.stdout_fd);
@@ -157,8 +151,9 @@ TEST(Sigint, SecondInterruptExitsAtOnce) {
 
   Child child = start_solve(problem_path, result_path);
   ASSERT_GT(child.pid, 0);
-  const std::string log = wait_for_rows(child.stdout_fd, 2, 60.0);
+  const std::string log = wait_for_start(child.stdout_fd, "tron solve", 60.0, 1.0);
   ASSERT_EQ(kill(child.pid, SIGINT), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_EQ(kill(child.pid, SIGINT), 0);
   const int code = wait_exit(child.pid, 30.0);
   close(child.stdout_fd);
