@@ -133,6 +133,7 @@ solvers::TrajectoryResult run_admm(const ocp::Problem& problem,
   if (!std::isnan(s.time_limit_s)) options.time_limit_s = s.time_limit_s;
   options.log = log;
   options.verbosity = s.verbosity;
+  options.callback = stop_on_interrupt();
   std::unique_ptr<solvers::Admm> solver;
   try {
     solver = std::make_unique<solvers::Admm>(problem, options);
