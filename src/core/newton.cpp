@@ -58,7 +58,9 @@ Newton::Newton(int dimension, Options options) : options_(std::move(options)) {
   gradient_.resize(dimension);
   hessian_.resize(dimension, dimension);
   shifted_.resize(dimension, dimension);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(dimension);
+  // Factorise once here: sizes the storage and sets its status, which Eigen leaves
+  // uninitialised in a sized-but-empty LLT (copying that is undefined behaviour).
+  llt_.compute(Eigen::MatrixXd::Identity(dimension, dimension));
   direction_.resize(dimension);
   trial_.resize(dimension);
 }

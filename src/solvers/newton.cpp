@@ -66,7 +66,8 @@ NonsmoothNewton::NonsmoothNewton(const core::StructuredObjective& objective, Opt
   hessian_.resize(n, n);
   shifted_.resize(n, n);
   hessian_scratch_.resize(n, n);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
+  // Factorise once here: sizes the storage and sets its status (see core/newton.cpp).
+  llt_.compute(Eigen::MatrixXd::Identity(n, n));
   setup_time_s_ = seconds_since(start);
 }
 
