@@ -14,6 +14,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "experiments/output.hpp"
 #include "experiments/registry.hpp"
 #include "experiments/summary.hpp"
@@ -181,7 +183,9 @@ TEST(Output, AFailingFigureScriptOnlyWarns) {
 }
 
 int run_cli(const std::string& args, std::string* output) {
-  const std::string file = std::string(TRON_BINARY_DIR) + "/test_output/cli_output.txt";
+  // One file per test process: ctest runs these tests in parallel.
+  const std::string file = std::string(TRON_BINARY_DIR) + "/test_output/cli_output_" +
+                           std::to_string(::getpid()) + ".txt";
   std::filesystem::create_directories(std::string(TRON_BINARY_DIR) + "/test_output");
   const int status = std::system((std::string(TRON_CLI) + " " + args + " > " + file + " 2>&1").c_str());
   std::ifstream in(file);
