@@ -87,6 +87,7 @@ Problem::Problem(int horizon,
   const std::string terminal_why = terminal_cost_.validate("terminal_cost", n, 0, horizon_);
   if (!terminal_why.empty()) why += (why.empty() ? "" : "\n") + terminal_why;
   if (!why.empty()) throw std::invalid_argument("Problem: " + why);
+  clear_control_bounds();
 }
 
 Problem::Problem(const Problem& other)
@@ -94,7 +95,10 @@ Problem::Problem(const Problem& other)
       x0_(other.x0_),
       dynamics_(other.dynamics_->clone()),
       stage_cost_(other.stage_cost_),
-      terminal_cost_(other.terminal_cost_) {}
+      terminal_cost_(other.terminal_cost_),
+      u_min_(other.u_min_),
+      u_max_(other.u_max_),
+      has_control_bounds_(other.has_control_bounds_) {}
 
 Problem& Problem::operator=(const Problem& other) {
   if (this == &other) return *this;
@@ -189,6 +193,80 @@ void Problem::check_controls(const ControlTrajectory& u) const {
       }
     }
   }
+}
+
+void Problem::set_control_bounds(const Eigen::VectorXd& u_min, const Eigen::VectorXd& u_max) {
+  const int m = control_dim();
+  const auto size_error = [m](const char* name, Eigen::Index size) {
+    return std::invalid_argument(std::string("Problem::set_control_bounds: ") + name +
+                                 " has size " + std::to_string(size) +
+                                 ", the dynamics' control_dim is " + std::to_string(m));
+  };
+  if (u_min.size() != m) throw size_error("u_min", u_min.size());
+  if (u_max.size() != m) throw size_error("u_max", u_max.size());
+  const auto value_error = [](const char* name, Eigen::Index i, double v, const char* why) {
+    return std::invalid_argument(std::string("Problem::set_control_bounds: ") + name + "(" +
+                                 std::to_string(i) + ") = " + std::to_string(v) + ": " + why);
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  bool any_finite = false;
+  for (int i = 0; i < m; ++i) {
+    if (std::isnan(u_min[i])) throw value_error("u_min", i, u_min[i], "must not be NaN");
+    if (std::isnan(u_max[i])) throw value_error("u_max", i, u_max[i], "must not be NaN");
+    if (u_min[i] == inf) throw value_error("u_min", i, u_min[i], "must be < +inf");
+    if (u_max[i] == -inf) throw value_error("u_max", i, u_max[i], "must be > -inf");
+    if (u_min[i] > u_max[i]) {
+      throw std::invalid_argument(
+          "Problem::set_control_bounds: u_min(" + std::to_string(i) + ") = " +
+          std::to_string(u_min[i]) + " > u_max(" + std::to_string(i) + ") = " +
+          std::to_string(u_max[i]) + ": the box is empty (infeasible control bounds)");
+    }
+    any_finite = any_finite || std::isfinite(u_min[i]) || std::isfinite(u_max[i]);
+  }
+  u_min_ = u_min;
+  u_max_ = u_max;
+  has_control_bounds_ = any_finite;
+}
+
+void Problem::clear_control_bounds() {
+  const double inf = std::numeric_limits<double>::infinity();
+  u_min_ = Eigen::VectorXd::Constant(control_dim(), -inf);
+  u_max_ = Eigen::VectorXd::Constant(control_dim(), inf);
+  has_control_bounds_ = false;
+}
+
+bool Problem::controls_within_bounds(const ControlTrajectory& u, double tol) const {
+  return control_bound_violation(u) <= tol;
+}
+
+double Problem::control_bound_violation(const ControlTrajectory& u) const {
+  if (u.rows() != control_dim() || u.cols() != horizon_) check_controls(u);
+  if (!has_control_bounds_) return 0.0;
+  double worst = 0.0;
+  for (Eigen::Index t = 0; t < u.cols(); ++t) {
+    for (Eigen::Index i = 0; i < u.rows(); ++i) {
+      const double v = u(i, t);
+      if (std::isnan(v)) return std::numeric_limits<double>::infinity();
+      worst = std::max({worst, u_min_[i] - v, v - u_max_[i]});
+    }
+  }
+  return worst;
+}
+
+int Problem::project_controls(ControlTrajectory& u) const {
+  if (u.rows() != control_dim() || u.cols() != horizon_) check_controls(u);
+  if (!has_control_bounds_) return 0;
+  int moved = 0;
+  for (Eigen::Index t = 0; t < u.cols(); ++t) {
+    for (Eigen::Index i = 0; i < u.rows(); ++i) {
+      const double v = std::min(std::max(u(i, t), u_min_[i]), u_max_[i]);
+      if (v != u(i, t)) {
+        u(i, t) = v;
+        ++moved;
+      }
+    }
+  }
+  return moved;
 }
 
 }  // namespace tron::ocp

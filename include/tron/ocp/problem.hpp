@@ -61,7 +61,31 @@ class Problem {
   bool is_convex_linear() const;
 
   /// Throws std::invalid_argument naming the problem when u is not m x T or not finite.
+  /// Does not check the control bounds: solvers project initial controls onto the box.
   void check_controls(const ControlTrajectory& u) const;
+
+  /// Control bounds u_min <= u_t <= u_max for every t = 0..T-1 (componentwise, the same box
+  /// at every step). Components may be -inf / +inf (unbounded); u_min(i) == u_max(i) fixes a
+  /// component. Throws std::invalid_argument naming the argument (u_min or u_max) on a wrong
+  /// size, a NaN, u_min(i) = +inf, u_max(i) = -inf, or u_min(i) > u_max(i) (an empty box).
+  /// A box with every component unbounded clears the bounds (has_control_bounds() is false).
+  void set_control_bounds(const Eigen::VectorXd& u_min, const Eigen::VectorXd& u_max);
+  /// Removes the control bounds.
+  void clear_control_bounds();
+  /// True when some component of the box is finite.
+  bool has_control_bounds() const { return has_control_bounds_; }
+  /// The box (size m; -inf / +inf when there are no bounds).
+  const Eigen::VectorXd& control_min() const { return u_min_; }
+  const Eigen::VectorXd& control_max() const { return u_max_; }
+
+  /// True when every u(i, t) lies in [u_min(i) - tol, u_max(i) + tol] (always true without
+  /// bounds). u must be m x T.
+  bool controls_within_bounds(const ControlTrajectory& u, double tol = 0.0) const;
+  /// The largest bound violation max(u_min - u, u - u_max, 0) over all components and steps.
+  double control_bound_violation(const ControlTrajectory& u) const;
+  /// Projects u (m x T) onto the box in place (no-op without bounds); returns the number of
+  /// entries that moved.
+  int project_controls(ControlTrajectory& u) const;
 
  private:
   int horizon_;
@@ -69,6 +93,9 @@ class Problem {
   std::unique_ptr<Dynamics> dynamics_;
   Cost stage_cost_;
   Cost terminal_cost_;
+  Eigen::VectorXd u_min_;
+  Eigen::VectorXd u_max_;
+  bool has_control_bounds_ = false;
 };
 
 }  // namespace tron::ocp
