@@ -2,13 +2,17 @@
 // Copyright (c) 2026 the tron authors
 // `tron run EXPERIMENT|all [--solver NAME ...] [--out DIR] [--quick] [--data PATH]`: runs the
 // paper's experiments through the table in experiments/registry.hpp, writes
-// DIR/EXPERIMENT/SOLVER.json, the figures and DIR/summary.md, and prints progress.
+// DIR/EXPERIMENT/SOLVER.json, the figures and DIR/summary.md, and prints progress. Ctrl-C
+// stops the running solver at the end of its iteration, writes its best iterate with status
+// `interrupted`, starts nothing more and exits with 130 (apps/interrupt.hpp).
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "experiments/registry.hpp"
 
 namespace tron::apps {
@@ -63,7 +67,19 @@ void run(const RunArguments& args) {
   options.figures = !args.no_figures;
   options.progress = args.quiet ? nullptr : &std::cout;
   options.log = args.verbose ? &std::cout : nullptr;
+  // The iteration log reaches a pipe (| tee, a test) row by row, not in 4 KiB blocks.
+  if (args.verbose) std::cout << std::unitbuf;
+  InterruptScope interrupt_scope;
+  options.stop_requested = interrupt_requested;
   const auto rows = experiments::run_experiments(selected, options);
+  if (interrupt_requested()) {
+    if (!args.quiet) {
+      std::cout << "interrupted: " << rows.size()
+                << " solver runs written, the remaining ones not started\n";
+    }
+    std::cout.flush();
+    std::exit(kInterruptedExitCode);
+  }
   if (!args.quiet) std::cout << "ran " << rows.size() << " solver runs\n";
 }
 

@@ -9,6 +9,7 @@
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "experiments/output.hpp"
 #include "tron/core/tron.hpp"
@@ -85,7 +86,8 @@ core::StructuredObjective make_lasso_objective(const LassoData& data, double rho
 core::SolveResult solve_lasso(const core::StructuredObjective& objective,
                               const std::string& solver,
                               const LassoSettings& s,
-                              std::ostream* log) {
+                              std::ostream* log,
+                              core::IterationCallback callback) {
   const Eigen::VectorXd w0 = Eigen::VectorXd::Constant(objective.dimension(), s.w_initial);
   if (solver == "tron") {
     core::TronOptions o;
@@ -96,6 +98,7 @@ core::SolveResult solve_lasso(const core::StructuredObjective& objective,
     o.initial_theta = Eigen::Vector2d::Constant(s.theta_initial);
     o.stationarity_tolerance = 0.0;  // all 100 iterations, as in the paper's figure
     o.log = log;
+    o.callback = std::move(callback);
     core::Tron tron(objective, o);
     return tron.solve(w0);
   }
@@ -105,6 +108,7 @@ core::SolveResult solve_lasso(const core::StructuredObjective& objective,
     o.armijo = s.newton_armijo;
     o.backtrack = s.newton_backtrack;
     o.log = log;
+    o.callback = std::move(callback);
     solvers::NonsmoothNewton newton(objective, o);
     return newton.solve(w0);
   }
@@ -113,6 +117,7 @@ core::SolveResult solve_lasso(const core::StructuredObjective& objective,
     o.max_iterations = s.iterations;
     o.step_initial = s.subgradient_step;
     o.log = log;
+    o.callback = std::move(callback);
     solvers::Subgradient method(objective, o);
     return method.solve(w0);
   }
@@ -179,7 +184,10 @@ std::vector<SummaryRow> run_lasso(const RunOptions& options) {
   for (const char* name : {"tron", "newton", "subgradient"}) {
     const std::string solver = name;
     if (!options.wants(solver)) continue;
-    const core::SolveResult r = solve_lasso(objective, solver, LassoSettings{}, options.log);
+    if (options.stopped()) break;  // an interrupt: start no further method
+    core::SolveResult r =
+        solve_lasso(objective, solver, LassoSettings{}, options.log, options.stop_callback());
+    options.mark_interrupted(r);
     write_text_file(dir + "/" + solver + ".json", lasso_result_json(r, objective).dump(1) + "\n");
     SummaryRow row;
     row.task = "lasso";
@@ -198,7 +206,7 @@ std::vector<SummaryRow> run_lasso(const RunOptions& options) {
       *options.progress << text;
     }
   }
-  if (options.figures && !rows.empty()) {
+  if (options.figures && !rows.empty() && !options.stopped()) {
     if (run_figure_script(source_path("scripts/plot_lasso.py"), {dir}, options.progress) &&
         options.progress != nullptr) {
       *options.progress << "lasso  figures " << dir << "/objective.png, " << dir

@@ -52,11 +52,13 @@ LassoData read_lasso_csv(const std::string& path);
 core::StructuredObjective make_lasso_objective(const LassoData& data, double rho);
 
 /// Runs `solver` ("tron", "newton" or "subgradient") with the settings; `log` gets the
-/// iteration log (null = silent). Throws std::invalid_argument for another name.
+/// iteration log (null = silent), `callback` every iteration's record (false stops the
+/// method with kUserStop; empty = none). Throws std::invalid_argument for another name.
 core::SolveResult solve_lasso(const core::StructuredObjective& objective,
                               const std::string& solver,
                               const LassoSettings& settings,
-                              std::ostream* log = nullptr);
+                              std::ostream* log = nullptr,
+                              core::IterationCallback callback = {});
 
 /// The result file: {"task", "solver", "status", "message", "objective", "initial_objective",
 /// "iterations", "inner_iterations", "time_s", "w", "history"}; for TRON also "theta" (final
@@ -67,7 +69,7 @@ nlohmann::json lasso_result_json(const core::SolveResult& result,
 
 /// `tron run lasso`: writes out_dir/lasso/{tron,newton,subgradient}.json, objective.png and
 /// duals.png (scripts/plot_lasso.py), and returns the summary rows. quick changes nothing
-/// (the whole experiment takes milliseconds).
+/// (the whole experiment takes milliseconds). Stops as options.stop_requested says.
 std::vector<SummaryRow> run_lasso(const RunOptions& options);
 
 }  // namespace tron::experiments

@@ -15,6 +15,17 @@ bool RunOptions::wants(const std::string& solver) const {
   return solvers.empty() || std::find(solvers.begin(), solvers.end(), solver) != solvers.end();
 }
 
+bool RunOptions::stopped() const { return stop_requested && stop_requested(); }
+
+core::IterationCallback RunOptions::stop_callback() const {
+  if (!stop_requested) return {};
+  return [stop = stop_requested](const core::IterationRecord&) { return !stop(); };
+}
+
+core::Status RunOptions::run_status(core::Status status) const {
+  return status == core::Status::kUserStop && stopped() ? core::Status::kInterrupted : status;
+}
+
 const std::vector<Experiment>& experiments() {
   static const std::vector<Experiment> table = {
       {"lasso", "2-D lasso of the paper's Fig. 2: TRON, Newton, subgradient",
@@ -40,6 +51,7 @@ std::vector<SummaryRow> run_experiments(const std::vector<const Experiment*>& se
                                         const RunOptions& options) {
   std::vector<SummaryRow> rows;
   for (const Experiment* e : selected) {
+    if (options.stopped()) break;
     if (options.progress != nullptr) *options.progress << "== " << e->name << '\n';
     std::vector<SummaryRow> more = e->run(options);
     rows.insert(rows.end(), more.begin(), more.end());

@@ -4,12 +4,15 @@
 // experiment is one #include and one row in registry.cpp.
 #pragma once
 
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "experiments/summary.hpp"
+#include "tron/core/iteration_record.hpp"
+#include "tron/core/status.hpp"
 
 namespace tron::experiments {
 
@@ -30,9 +33,32 @@ struct RunOptions {
   std::ostream* progress = nullptr;
   /// Iteration logs of the solvers (null = none); not owned.
   std::ostream* log = nullptr;
+  /// Asked after every outer iteration of every solver and before every solver run and
+  /// experiment (`tron run` answers from SIGINT, apps/interrupt.hpp). Once it returns true the
+  /// running solver stops at the end of its iteration, its best iterate is written with status
+  /// `interrupted`, and no further solver run, figure or experiment starts; summary.md lists
+  /// the runs made. Empty = never.
+  std::function<bool()> stop_requested;
 
   /// True when `solver` is selected (solvers empty or containing it).
   bool wants(const std::string& solver) const;
+  /// True once stop_requested() said so.
+  bool stopped() const;
+  /// The iteration callback for a solver's options: false (stop) once stopped().
+  core::IterationCallback stop_callback() const;
+  /// The status to report for a solver run: kInterrupted when stopped() and the solver stopped
+  /// on it (kUserStop); `status` otherwise (a run that converged in the iteration the request
+  /// came in says so).
+  core::Status run_status(core::Status status) const;
+  /// Applies run_status() to a result (status and message).
+  template <typename Result>
+  void mark_interrupted(Result& result) const {
+    const core::Status status = run_status(result.status);
+    if (status == core::Status::kInterrupted && result.status != status) {
+      result.status = status;
+      result.message = "interrupted; " + result.message;
+    }
+  }
 };
 
 /// Runs one experiment: writes its files and returns one summary row per solver run.
@@ -53,7 +79,9 @@ const std::vector<Experiment>& experiments();
 /// The experiment called `name`, or null.
 const Experiment* find_experiment(std::string_view name);
 
-/// Runs the experiments in order and writes out_dir/summary.md with all their rows.
+/// Runs the experiments in order and writes out_dir/summary.md with all their rows. Once
+/// options.stopped(), the remaining experiments are not started (the summary has the rows
+/// made so far).
 std::vector<SummaryRow> run_experiments(const std::vector<const Experiment*>& selected,
                                         const RunOptions& options);
 

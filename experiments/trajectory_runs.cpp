@@ -43,10 +43,12 @@ std::vector<SummaryRow> run_task(const std::string& task,
   std::vector<SummaryRow> rows;
   for (const SolverRun& run : runs) {
     if (!options.wants(run.name)) continue;
+    if (options.stopped()) break;  // an interrupt: start no further solver
     if (options.progress != nullptr) {
       *options.progress << task << "  " << run.name << " ..." << std::flush;
     }
     solvers::TrajectoryResult r = run.solve();
+    options.mark_interrupted(r);
     TrajectoryMetrics metrics;
     metrics.sparsity = control_sparsity(problem, r.u);
     metrics.goal_distance = (r.x.col(problem.horizon()) - goal).norm();
@@ -90,7 +92,7 @@ std::vector<SummaryRow> run_task(const std::string& task,
       *options.progress << '\n';
     }
   }
-  if (options.figures && !rows.empty()) {
+  if (options.figures && !rows.empty() && !options.stopped()) {
     if (run_figure_script(source_path("scripts/plot_experiments.py"), {options.out_dir, task},
                           options.progress) &&
         options.progress != nullptr) {
@@ -100,37 +102,38 @@ std::vector<SummaryRow> run_task(const std::string& task,
   return rows;
 }
 
+// The log and the stop callback of `options` in a solver's options.
+template <class SolverOptions>
+SolverOptions with_reporting(SolverOptions o, const RunOptions& options) {
+  o.log = options.log;
+  o.callback = options.stop_callback();
+  return o;
+}
+
 template <class Task>
 std::vector<SolverRun> standard_runs(const Task& task, const ocp::Problem& problem, bool admm,
-                                     std::ostream* log) {
+                                     const RunOptions& options) {
   std::vector<SolverRun> runs;
-  runs.push_back({"tron", [&task, &problem, log] {
-                    solvers::TronIlqrOptions o = task.tron_options();
-                    o.log = log;
-                    solvers::TronIlqr solver(problem, o);
+  runs.push_back({"tron", [&task, &problem, &options] {
+                    solvers::TronIlqr solver(problem, with_reporting(task.tron_options(), options));
                     return solver.solve(task.initial_controls());
                   }});
   // The paper's own setting: eta fixed at its initial value.
-  runs.push_back({"tron_paper", [&task, &problem, log] {
-                    solvers::TronIlqrOptions o = task.tron_options();
+  runs.push_back({"tron_paper", [&task, &problem, &options] {
+                    solvers::TronIlqrOptions o = with_reporting(task.tron_options(), options);
                     o.eta_decrease = 1.0;
                     o.eta_min = o.eta_initial;
-                    o.log = log;
                     solvers::TronIlqr solver(problem, o);
                     return solver.solve(task.initial_controls());
                   }});
-  runs.push_back({"ilqr", [&task, &problem, log] {
-                    solvers::IlqrOptions o = task.ilqr_options();
-                    o.log = log;
-                    solvers::Ilqr solver(problem, o);
+  runs.push_back({"ilqr", [&task, &problem, &options] {
+                    solvers::Ilqr solver(problem, with_reporting(task.ilqr_options(), options));
                     return solver.solve(task.initial_controls());
                   }});
   if constexpr (!std::is_same_v<Task, DiffDriveTask>) {
     if (admm) {
-      runs.push_back({"admm", [&task, &problem, log] {
-                        solvers::AdmmOptions o = task.admm_options();
-                        o.log = log;
-                        solvers::Admm solver(problem, o);
+      runs.push_back({"admm", [&task, &problem, &options] {
+                        solvers::Admm solver(problem, with_reporting(task.admm_options(), options));
                         return solver.solve(task.initial_controls());
                       }});
     }
@@ -161,7 +164,7 @@ std::vector<SummaryRow> run_diffdrive(const RunOptions& options) {
   if (options.quick) task.iterations = 20;
   const ocp::Problem problem = task.problem();
   return run_task("diffdrive", problem, DiffDriveTask::goal(),
-                  standard_runs(task, problem, false, options.log),
+                  standard_runs(task, problem, false, options),
                   [&task](const ocp::StateTrajectory& x) { return task.min_clearance(x); },
                   options);
 }
@@ -172,7 +175,7 @@ std::vector<SummaryRow> run_needle(const RunOptions& options) {
   const ocp::Problem problem = task.problem();
   Eigen::VectorXd goal(6);
   goal << -1.5, -1.5, 2.8, 0.0, 0.0, 0.0;
-  return run_task("needle", problem, goal, standard_runs(task, problem, true, options.log), {},
+  return run_task("needle", problem, goal, standard_runs(task, problem, true, options), {},
                   options);
 }
 
@@ -181,7 +184,7 @@ std::vector<SummaryRow> run_satellite(const RunOptions& options) {
   if (options.quick) task.iterations = 30;
   const ocp::Problem problem = task.problem();
   return run_task("satellite", problem, Eigen::VectorXd::Zero(6),
-                  standard_runs(task, problem, true, options.log), {}, options);
+                  standard_runs(task, problem, true, options), {}, options);
 }
 
 }  // namespace tron::experiments

@@ -1,23 +1,28 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
-// SIGINT handling of `tron solve` (apps/interrupt.hpp): build/tron is started on a long
-// problem, interrupted once it is solving, and must stop at the end of
-// the current iteration, write the best result so far with status "interrupted" (its objective
-// the true objective of its controls) and exit with code 130. A second SIGINT exits at once.
+// SIGINT handling of `tron solve` and `tron run` (apps/interrupt.hpp): build/tron is started
+// on a long problem, interrupted once it is solving, and must stop at the end of the current
+// iteration, write the best result so far with status "interrupted" (its objective the true
+// objective of its controls) and exit with code 130; `tron run` must start no further solver
+// or experiment. A second SIGINT exits at once.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "experiments/diffdrive.hpp"
 #include "tron/io/linear_problem.hpp"
 #include "tron/io/result_json.hpp"
 #include "tron/ocp/problem.hpp"
@@ -58,9 +63,12 @@ struct Child {
   int stdout_fd = -1;
 };
 
-// Starts `tron solve problem --out result --tolerance 1e-300 --max-iterations 100000` with stdout on
-// a pipe.
-Child start_solve(const std::string& problem, const std::string& result) {
+// Starts `tron ARGS...` with stdout on a pipe.
+Child start_cli(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(TRON_CLI));
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
   int pipe_fds[2];
   EXPECT_EQ(pipe(pipe_fds), 0);
   Child child;
@@ -69,8 +77,7 @@ Child start_solve(const std::string& problem, const std::string& result) {
     dup2(pipe_fds[1], STDOUT_FILENO);
     close(pipe_fds[0]);
     close(pipe_fds[1]);
-    execl(TRON_CLI, TRON_CLI, "solve", problem.c_str(), "--out", result.c_str(), "--tolerance",
-          "1e-300", "--max-iterations", "100000", static_cast<char*>(nullptr));
+    execv(TRON_CLI, argv.data());
     _exit(127);
   }
   close(pipe_fds[1]);
@@ -78,15 +85,21 @@ Child start_solve(const std::string& problem, const std::string& result) {
   return child;
 }
 
-// Reads the child's stdout until it contains `marker` (the header `tron solve ...`, flushed
-// before the solve starts) or `timeout_s` passed, then gives the solve `settle_s` seconds to
-// run its first iterations (the iteration rows themselves sit in stdout's pipe buffer).
-std::string wait_for_start(int fd, const std::string& marker, double timeout_s, double settle_s) {
+// Starts `tron solve problem --out result --tolerance 1e-300 --max-iterations 100000` with stdout on
+// a pipe.
+Child start_solve(const std::string& problem, const std::string& result) {
+  return start_cli({"solve", problem, "--out", result, "--tolerance", "1e-300", "--max-iterations",
+                    "100000"});
+}
+
+// Reads the child's stdout until `done(text so far)` holds, the child closes it, or timeout_s
+// passed; returns what it read.
+template <typename Done>
+std::string read_until(int fd, Done done, double timeout_s) {
   std::string out;
   const Clock::time_point start = Clock::now();
   fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK);
-  while (out.find(marker) == std::string::npos &&
-         std::chrono::duration<double>(Clock::now() - start).count() < timeout_s) {
+  while (!done(out) && std::chrono::duration<double>(Clock::now() - start).count() < timeout_s) {
     char buffer[4096];
     const ssize_t n = read(fd, buffer, sizeof buffer);
     if (n > 0) {
@@ -94,9 +107,19 @@ std::string wait_for_start(int fd, const std::string& marker, double timeout_s, 
     } else if (n == 0) {
       break;  // the child closed stdout (exited)
     } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   }
+  return out;
+}
+
+// Reads the child's stdout until it contains `marker` (the header `tron solve ...`, flushed
+// before the solve starts) or `timeout_s` passed, then gives the solve `settle_s` seconds to
+// run its first iterations (the iteration rows themselves sit in stdout's pipe buffer).
+std::string wait_for_start(int fd, const std::string& marker, double timeout_s, double settle_s) {
+  std::string out = read_until(
+      fd, [&](const std::string& text) { return text.find(marker) != std::string::npos; },
+      timeout_s);
   std::this_thread::sleep_for(std::chrono::duration<double>(settle_s));
   return out;
 }
@@ -163,6 +186,61 @@ TEST(Sigint, SecondInterruptExitsAtOnce) {
   if (std::ifstream(result_path).good()) {
     EXPECT_NO_THROW(io::read_result_json(result_path));
   }
+}
+
+bool exists(const std::string& path) { return std::ifstream(path).good(); }
+
+// `tron run all --solver tron --verbose`: the lasso runs first (milliseconds), then the diff
+// drive's TRON (about a hundred outer iterations of tenths of a second each). SIGINT goes once
+// its iteration row 1 has been printed (--verbose flushes every row), so the run is then in
+// the middle of its solve: it must stop there, write diffdrive/tron.json with status
+// interrupted, start neither needle nor satellite, write summary.md and exit with 130.
+TEST(Sigint, RunWritesTheRunningSolversBestResultAndStartsNoMoreTasks) {
+  const std::string dir = fresh_dir("sigint_run");
+  Child child = start_cli({"run", "all", "--solver", "tron", "--verbose", "--no-figures", "--out",
+                           dir});
+  ASSERT_GT(child.pid, 0);
+  const std::string log = read_until(
+      child.stdout_fd,
+      [](const std::string& text) {
+        const std::size_t task = text.find("== diffdrive");
+        return task != std::string::npos && text.find("\n   1 ", task) != std::string::npos;
+      },
+      120.0);
+  ASSERT_NE(log.find("== diffdrive"), std::string::npos) << log;
+  ASSERT_EQ(kill(child.pid, SIGINT), 0);
+  const std::string rest = read_until(child.stdout_fd, [](const std::string&) { return false; }, 120.0);
+  const int code = wait_exit(child.pid, 60.0);
+  close(child.stdout_fd);
+  ASSERT_NE(code, -1) << "tron run did not stop within 60 s of SIGINT; log:\n" << log << rest;
+  EXPECT_EQ(code, 130) << log << rest;
+  EXPECT_NE(rest.find("interrupted"), std::string::npos) << rest;
+
+  // The task that ran before is complete; the running one interrupted; the later ones absent.
+  EXPECT_EQ(io::read_result_json(dir + "/diffdrive/tron.json").result.status,
+            core::Status::kInterrupted);
+  EXPECT_TRUE(exists(dir + "/lasso/tron.json"));
+  EXPECT_FALSE(exists(dir + "/needle/tron.json"));
+  EXPECT_FALSE(exists(dir + "/satellite/tron.json"));
+  std::ifstream summary_file(dir + "/summary.md");
+  ASSERT_TRUE(summary_file.good());
+  const std::string summary((std::istreambuf_iterator<char>(summary_file)),
+                            std::istreambuf_iterator<char>());
+  EXPECT_NE(summary.find("interrupted"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("needle"), std::string::npos) << summary;
+
+  // The best iterate so far: finite, at least one iteration, not the whole budget, and its
+  // objective the true objective of the controls written.
+  const io::ResultFile file = io::read_result_json(dir + "/diffdrive/tron.json");
+  const experiments::DiffDriveTask task;
+  ASSERT_TRUE(std::isfinite(file.result.objective));
+  EXPECT_GE(file.result.iterations, 1);
+  EXPECT_LT(file.result.iterations, task.iterations);
+  const ocp::Problem problem = task.problem();
+  const double recomputed = problem.objective(file.result.u);
+  EXPECT_LE(std::abs(recomputed - file.result.objective),
+            1e-9 * std::max(1.0, std::abs(recomputed)));
+  EXPECT_LE(file.result.objective, file.result.initial_objective);
 }
 
 }  // namespace
