@@ -208,6 +208,8 @@ TrajectoryResult Admm::solve(const ocp::ControlTrajectory& u0) {
   const ocp::Problem& problem = *problem_;
   const int horizon = problem.horizon();
   const int m = problem.control_dim();
+  const Eigen::VectorXd& lo = problem.control_min();
+  const Eigen::VectorXd& hi = problem.control_max();
 
   TrajectoryResult result;
   result.solver = "admm";
@@ -218,8 +220,9 @@ TrajectoryResult Admm::solve(const ocp::ControlTrajectory& u0) {
   core::IterationLog log(options_.verbosity > 0 ? options_.log : nullptr, columns);
 
   ws.u = u0;
+  problem.project_controls(ws.u);  // control bounds: start inside the box
   aug.rho_ = options_.rho;
-  aug.z_ = u0;
+  aug.z_ = ws.u;
   aug.w_.setZero();
   bool finite = problem.rollout(ws.u, ws.x);
   double objective = finite ? ws.true_objective(problem)
@@ -260,7 +263,10 @@ TrajectoryResult Admm::solve(const ocp::ControlTrajectory& u0) {
       for (int i = 0; i < m; ++i) {
         const double c = ws.l1_weight(i);
         if (c <= 0.0) continue;
-        const double z = soft_threshold(ws.u(i, t) + aug.w_(i, t), c / aug.rho_);
+        // The prox of c|z| + (indicator of [u_min, u_max]) (one-dimensional and convex: the
+        // clipped soft threshold). The primal iLQR step keeps u in the box as well.
+        const double z = std::min(
+            std::max(soft_threshold(ws.u(i, t) + aug.w_(i, t), c / aug.rho_), lo(i)), hi(i));
         aug.z_(i, t) = z;
         aug.w_(i, t) += ws.u(i, t) - z;
         primal = std::max(primal, std::abs(ws.u(i, t) - z));

@@ -20,6 +20,7 @@
 #include "tron/core/status.hpp"
 #include "tron/ocp/problem.hpp"
 #include "tron/solvers/active_piece_objective.hpp"
+#include "tron/solvers/box_qp.hpp"
 #include "tron/solvers/ilqr.hpp"
 #include "tron/solvers/stage_objective.hpp"
 
@@ -145,7 +146,12 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         A_(n_, n_),
         B_(n_, m_),
         c_(n_),
-        linear_(problem.dynamics().is_linear()) {
+        linear_(problem.dynamics().is_linear()),
+        box_qp_(m_),
+        box_lo_(m_),
+        box_hi_(m_),
+        box_k_(m_),
+        box_rhs_(m_, n_) {
     if (linear_) {
       // x+ = A x + B u + c with A, B, c the same for every t (Dynamics::is_linear()).
       const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n_), u0 = Eigen::VectorXd::Zero(m_);
@@ -170,6 +176,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     const Clock::time_point start = Clock::now();
     IlqrRun out;
     if (x.rows() != n_ || x.cols() != T_ + 1) x.resize(n_, T_ + 1);
+    if (problem_.has_control_bounds()) problem_.project_controls(u);  // start inside the box
 
     double J = rollout_value(objective, u, x);
     last_objective = J;
@@ -400,6 +407,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
                      const ocp::StateTrajectory& x) {
     const Clock::time_point start = Clock::now();
     const ocp::Dynamics& dynamics = problem_.dynamics();
+    u_linearized_ = &u;
     bool finite = true;
     for (int t = 0; t < T_; ++t) {
       if (!linear_ || !linear_cached_) {
@@ -418,7 +426,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       grad_u_.noalias() += fu_[t].transpose() * p_;
       finite = finite && grad_u_.allFinite() && lxx_[t].allFinite() && lux_[t].allFinite() &&
                luu_[t].allFinite();
-      if (finite) gnorm = std::max(gnorm, grad_u_.cwiseAbs().maxCoeff());
+      if (finite) {
+        gnorm = std::max(gnorm, problem_.has_control_bounds() ? projected_norm(u.col(t))
+                                                               : grad_u_.cwiseAbs().maxCoeff());
+      }
       p_next_ = lx_[t];
       p_next_.noalias() += fx_[t].transpose() * p_;
       p_.swap(p_next_);
@@ -450,6 +461,9 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       Quu_.noalias() += B.transpose() * VxxFu_;
       Quu_reg_ = Quu_;
       Quu_reg_.diagonal().array() += mu_value;
+      if (problem_.has_control_bounds()) {
+        if (!box_gains(t)) return false;
+      } else {
       llt_.compute(Quu_reg_);
       if (llt_.info() != Eigen::Success) return false;
       if (rcond > 0.0) {
@@ -471,12 +485,15 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         K = llt_.solve(Qux_);
         K *= -1.0;
       }
+      }
+      VecU& k = k_[t];
+      MatUX& K = K_[t];
       Quu_k_.noalias() = Quu_ * k;
       dV1_ += k.dot(Qu_);
       dV2_ += 0.5 * k.dot(Quu_k_);
       Vx_ = Qx_;
       Vxx_ = Qxx_;
-      if (mu_value == 0.0) {
+      if (mu_value == 0.0 && !problem_.has_control_bounds()) {
         // K = -Quu^-1 Qux, k = -Quu^-1 Qu: the general update below reduces to this.
         Vx_.noalias() += Qux_.transpose() * k;
         Vxx_.noalias() += Qux_.transpose() * K;
@@ -509,10 +526,54 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       dx_ = x_trial_.col(t) - x.col(t);
       u_trial_.col(t) = u.col(t) + alpha * k_[t];
       u_trial_.col(t).noalias() += K_[t] * dx_;
+      if (problem_.has_control_bounds()) {
+        u_trial_.col(t) =
+            u_trial_.col(t).cwiseMax(problem_.control_min()).cwiseMin(problem_.control_max());
+      }
       J += objective.value(t, x_trial_.col(t), u_trial_.col(t));
       step(dynamics, t, x_trial_, u_trial_, x_trial_);
     }
     return J + objective.value(T_, x_trial_.col(T_), no_u_);
+  }
+
+  // Control bounds (Tassa, Mansard & Todorov 2014): k_t solves the box QP
+  //   min 0.5 k'(Quu + mu I)k + Qu'k  s.t.  u_min - u_t <= k <= u_max - u_t
+  // by projected Newton, warm-started from the previous iteration's k_t; K_t = -H_ff^-1 Qux on
+  // the free rows and 0 on the clamped ones. False when H_ff is not positive definite.
+  bool box_gains(int t) {
+    const auto u_t = u_linearized_->col(t);
+    box_lo_ = problem_.control_min() - u_t;
+    box_hi_ = problem_.control_max() - u_t;
+    box_k_ = k_[t];
+    const BoxQpStatus status = box_qp_.solve(Quu_reg_, Qu_, box_lo_, box_hi_, box_k_);
+    if (status == BoxQpStatus::kNotPositiveDefinite) return false;
+    k_[t] = box_k_;
+    MatUX& K = K_[t];
+    if (!box_qp_.has_factor()) {
+      K.setZero();  // every component clamped
+      return box_k_.allFinite();
+    }
+    box_rhs_ = Qux_;
+    for (int i = 0; i < m_; ++i) {
+      if (!box_qp_.free_set()[i]) box_rhs_.row(i).setZero();
+    }
+    K = box_qp_.free_factor().solve(box_rhs_);
+    K *= -1.0;
+    return box_k_.allFinite();
+  }
+
+  // Inf-norm of the KKT residual of the box at u_t for the gradient grad_u_: a component at a
+  // bound whose gradient points out of the box counts 0.
+  double projected_norm(const Eigen::Ref<const Eigen::VectorXd>& u_t) const {
+    const Eigen::VectorXd& lo = problem_.control_min();
+    const Eigen::VectorXd& hi = problem_.control_max();
+    double norm = 0.0;
+    for (int i = 0; i < m_; ++i) {
+      const double g = grad_u_[i];
+      const bool held = (g > 0.0 && u_t[i] <= lo[i]) || (g < 0.0 && u_t[i] >= hi[i]);
+      if (!held) norm = std::max(norm, std::abs(g));
+    }
+    return norm;
   }
 
   // Records row `iteration`; false (with status set) when the callback asks to stop.
@@ -585,6 +646,11 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   double dV1_ = 0.0, dV2_ = 0.0;
   bool linear_;
   bool linear_cached_ = false;
+  // Control bounds.
+  BoxQp<Nu> box_qp_;
+  VecU box_lo_, box_hi_, box_k_;
+  MatUX box_rhs_;
+  const ocp::ControlTrajectory* u_linearized_ = nullptr;  // the u of the last derivatives()
 };
 
 /// The workspace for the problem's sizes: fixed-size code for common (n, m), else dynamic.

@@ -3,11 +3,13 @@
 // Stationarity, complementarity and the weak-duality lower bound of TRON's duals: the
 // Lagrangian f + sum theta g as a StageObjective, differentiated once; its gradient by the
 // adjoint pass and, on convex linear problems, its exact minimiser by one unregularised Riccati
-// pass (the iLQR workspace's backward pass with mu = 0).
+// pass (the iLQR workspace's backward pass with mu = 0). With control bounds (all finite) the
+// minimiser over the box comes from control-limited iLQR and the bound from convexity.
 #include "tron/solvers/lq_certificate.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "ilqr_workspace.hpp"
 #include "tron/solvers/detail/term_table.hpp"
@@ -15,6 +17,10 @@
 
 namespace tron::solvers {
 namespace {
+
+// Control-limited iLQR iterations spent on the Lagrangian's minimiser over the box.
+constexpr int kBoxBoundIterations = 50;
+constexpr double kInfiniteTime = std::numeric_limits<double>::infinity();
 
 int largest_piece_count(const ocp::Problem& problem) {
   return std::max({1, problem.stage_cost().max_pieces(), problem.terminal_cost().max_pieces()});
@@ -166,19 +172,80 @@ class LagrangianObjective final : public StageObjective {
 }  // namespace
 
 struct LqCertificate::Impl {
-  explicit Impl(const ocp::Problem& problem)
-      : lagrangian(problem),
-        workspace(make_ilqr_workspace(problem, IlqrOptions{})),
-        u_star(problem.control_dim(), problem.horizon()),
-        x_star(problem.state_dim(), problem.horizon() + 1) {}
+  explicit Impl(const ocp::Problem& problem_in)
+      : problem(&problem_in),
+        lagrangian(problem_in),
+        workspace(make_ilqr_workspace(problem_in, IlqrOptions{})),
+        u_star(problem_in.control_dim(), problem_in.horizon()),
+        x_star(problem_in.state_dim(), problem_in.horizon() + 1),
+        A(problem_in.state_dim(), problem_in.state_dim()),
+        B(problem_in.state_dim(), problem_in.control_dim()),
+        lx(problem_in.state_dim()),
+        lu(problem_in.control_dim()),
+        no_lu(0),
+        lxx(problem_in.state_dim(), problem_in.state_dim()),
+        lux(problem_in.control_dim(), problem_in.state_dim()),
+        no_lux(0, problem_in.state_dim()),
+        luu(problem_in.control_dim(), problem_in.control_dim()),
+        no_luu(0, 0),
+        p(problem_in.state_dim()),
+        p_next(problem_in.state_dim()),
+        grad(problem_in.control_dim()) {
+    if (problem_in.dynamics().is_linear()) {
+      Eigen::VectorXd c(problem_in.state_dim());
+      problem_in.dynamics().linearize(0, Eigen::VectorXd::Zero(problem_in.state_dim()),
+                                      Eigen::VectorXd::Zero(problem_in.control_dim()), c, A, B);
+    }
+  }
+
+  // Control bounds: LB = L(v) + min over the box of grad L(v)'(w - v) <= min over the box of
+  // L (convexity of L in the controls), at the box-constrained minimiser v = u_star computed
+  // by control-limited iLQR. Exact at the exact minimiser (the KKT conditions of the box make
+  // the linear term 0) and a valid bound at any v in the box. Needs every bound finite.
+  double box_bound(double value) {
+    const ocp::Problem& P = *problem;
+    const int T = P.horizon();
+    const Eigen::VectorXd& lo = P.control_min();
+    const Eigen::VectorXd& hi = P.control_max();
+    lagrangian.derivatives(T, x_star.col(T), no_u, lx, no_lu, lxx, no_lux, no_luu);
+    p = lx;
+    double linear = 0.0;
+    for (int t = T - 1; t >= 0; --t) {
+      lagrangian.derivatives(t, x_star.col(t), u_star.col(t), lx, lu, lxx, lux, luu);
+      grad = lu;
+      grad.noalias() += B.transpose() * p;
+      for (Eigen::Index i = 0; i < grad.size(); ++i) {
+        const double g = grad[i];
+        const double v = u_star(i, t);
+        linear += g > 0.0 ? g * (lo[i] - v) : (g < 0.0 ? g * (hi[i] - v) : 0.0);
+      }
+      p_next = lx;
+      p_next.noalias() += A.transpose() * p;
+      p.swap(p_next);
+    }
+    return value + linear;
+  }
+
+  const ocp::Problem* problem;
   LagrangianObjective lagrangian;
   std::unique_ptr<IlqrWorkspace> workspace;
   ocp::ControlTrajectory u_star;
   ocp::StateTrajectory x_star;
+  Eigen::MatrixXd A, B;
+  Eigen::VectorXd lx, lu, no_lu, no_u;
+  Eigen::MatrixXd lxx, lux, no_lux, luu, no_luu;
+  Eigen::VectorXd p, p_next, grad;
 };
 
 LqCertificate::LqCertificate(const ocp::Problem& problem)
     : can_bound_(problem.is_convex_linear()), impl_(std::make_unique<Impl>(problem)) {}
+
+bool LqCertificate::can_bound() const {
+  if (!can_bound_) return false;
+  const ocp::Problem& problem = *impl_->problem;
+  if (!problem.has_control_bounds()) return true;
+  return problem.control_min().allFinite() && problem.control_max().allFinite();
+}
 LqCertificate::~LqCertificate() = default;
 LqCertificate::LqCertificate(LqCertificate&&) noexcept = default;
 LqCertificate& LqCertificate::operator=(LqCertificate&&) noexcept = default;
@@ -196,8 +263,23 @@ DualCheck LqCertificate::evaluate(const ocp::DualWeights& duals,
   s.lagrangian.complementarity = 0.0;
   out.gradient_norm = s.workspace->gradient(s.lagrangian, u, x);
   out.complementarity = s.lagrangian.complementarity;
-  if (!bound || !can_bound_ || !std::isfinite(out.gradient_norm)) return out;
+  if (!bound || !can_bound() || !std::isfinite(out.gradient_norm)) return out;
   double value = 0.0;
+  if (s.problem->has_control_bounds()) {
+    // The Lagrangian's minimiser over the box is not one Riccati pass: iterate control-limited
+    // iLQR on it (warm-started at u) and correct its value by the linearisation bound.
+    s.u_star = u;
+    s.workspace->mu = 0.0;
+    const IlqrRun run = s.workspace->run(s.lagrangian, s.u_star, s.x_star, 0.0,
+                                         kBoxBoundIterations, kInfiniteTime, nullptr);
+    // The bound holds at any v in the box (only convexity is used), converged or not.
+    value = run.objective;
+    out.lower_bound = std::isfinite(value) && s.x_star.allFinite() && s.u_star.allFinite()
+                          ? s.box_bound(value)
+                          : -std::numeric_limits<double>::infinity();
+    if (!std::isfinite(out.lower_bound)) out.lower_bound = -std::numeric_limits<double>::infinity();
+    return out;
+  }
   out.strictly_convex =
       s.workspace->exact_step(s.lagrangian, u, x, rcond_threshold_, s.u_star, s.x_star, &value);
   out.lower_bound = out.strictly_convex && std::isfinite(value)

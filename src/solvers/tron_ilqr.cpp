@@ -187,6 +187,7 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
   ocp::ControlTrajectory& u = result.u;
   ocp::StateTrajectory& x = result.x;
   u = u0;
+  problem.project_controls(u);  // control bounds: start inside the box
 
   // Row 0: the initial guess (and the bound of the initial duals).
   x.col(0) = problem.x0();
@@ -368,8 +369,11 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
     }
   } else if (options_.certify) {
     result.certificate_note.assign(
-        "not certified: the problem is not convex linear (linear dynamics, convex quadratic "
-        "smooth parts, affine pieces)");
+        problem.is_convex_linear()
+            ? "not certified: control bounds with an infinite side (the box bound needs every "
+              "u_min, u_max finite)"
+            : "not certified: the problem is not convex linear (linear dynamics, convex quadratic "
+              "smooth parts, affine pieces)");
   }
   result.setup_time_s = ws.setup_time_s;
   result.time_s = seconds_since(start);

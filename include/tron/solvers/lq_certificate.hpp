@@ -7,7 +7,7 @@
 //      LB(theta) = min over trajectories of f + sum_ij theta_ij g_ij  <=  optimum
 //    (weak duality: sum_j theta_j g_j <= max_j g_j). That minimisation is an LQ problem whose
 //    data one derivative evaluation gives exactly; one Riccati pass solves it and LB is the
-//    Lagrangian evaluated at the rolled-out minimiser.
+//    Lagrangian evaluated at the rolled-out minimiser (with control bounds, see can_bound()).
 #pragma once
 
 #include <limits>
@@ -41,8 +41,12 @@ class LqCertificate {
   LqCertificate(LqCertificate&&) noexcept;
   LqCertificate& operator=(LqCertificate&&) noexcept;
 
-  /// True when lower bounds are available (Problem::is_convex_linear()).
-  bool can_bound() const { return can_bound_; }
+  /// True when lower bounds are available: Problem::is_convex_linear() and, when the problem
+  /// has control bounds, every bound finite. (With a box, LB = L(v) + min over the box of
+  /// grad L(v)'(w - v) at v the box-constrained minimiser of the Lagrangian found by
+  /// control-limited iLQR: exact at the exact minimiser, valid at any v by convexity. A box with
+  /// an infinite side gives no such bound: then no certificate, never a wrong one.)
+  bool can_bound() const;
 
   /// At (x, u) (x the rollout of u) with duals `duals` (log-weights): the stationarity
   /// numbers and, when `bound` and can_bound(), the lower bound.
