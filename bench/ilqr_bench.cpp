@@ -7,6 +7,8 @@
 
 #include <cmath>
 
+#include "experiments/diffdrive.hpp"
+#include "experiments/needle.hpp"
 #include "tests/solvers/satellite_problem.hpp"
 #include "tron/ocp/dual_weights.hpp"
 #include "tron/solvers/ilqr.hpp"
@@ -38,6 +40,38 @@ void BM_IlqrIteration_Satellite(benchmark::State& state) {
       static_cast<double>(ilqr.counters().line_search_steps) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_IlqrIteration_Satellite)->Unit(benchmark::kMicrosecond);
+
+// The same for a task of experiments/: TRON's first inner iteration from the task's initial
+// controls, duals and eta (smoothed objective; nonlinear dynamics, so the dynamics Jacobians are
+// recomputed in every derivative pass).
+template <class Task>
+void ilqr_iteration_task(benchmark::State& state) {
+  const Task task;
+  const tron::ocp::Problem problem = task.problem();
+  const tron::solvers::TronIlqrOptions options = task.tron_options();
+  tron::ocp::DualWeights duals(problem);
+  duals.set_all(options.initial_theta);
+  tron::solvers::SmoothedObjective smoothed(problem, duals, options.eta_initial);
+  tron::solvers::Ilqr ilqr(problem, smoothed, options.inner);
+  const Eigen::MatrixXd u_start = task.initial_controls();
+  Eigen::MatrixXd u = u_start, x;
+  double gradient = 0.0;
+  tron::core::Status status;
+  for (auto _ : state) {
+    u = u_start;
+    ilqr.reset_regularization();
+    benchmark::DoNotOptimize(ilqr.minimize(u, x, 0.0, 1, &gradient, &status));
+  }
+  state.counters["line_search_steps_per_call"] =
+      static_cast<double>(ilqr.counters().line_search_steps) /
+      static_cast<double>(state.iterations());
+}
+BENCHMARK_TEMPLATE(ilqr_iteration_task, tron::experiments::DiffDriveTask)
+    ->Name("BM_IlqrIteration_DiffDrive")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(ilqr_iteration_task, tron::experiments::NeedleTask)
+    ->Name("BM_IlqrIteration_Needle")
+    ->Unit(benchmark::kMicrosecond);
 
 // The certificate: derivatives of the Lagrangian, adjoint gradient, exact Riccati pass and the
 // rollout of its minimiser.

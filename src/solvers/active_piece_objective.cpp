@@ -7,22 +7,8 @@
 #include <cmath>
 
 namespace tron::solvers {
-namespace {
-
-int largest_piece_count(const ocp::Problem& problem) {
-  return std::max({1, problem.stage_cost().max_pieces(), problem.terminal_cost().max_pieces()});
-}
-
-}  // namespace
-
 ActivePieceObjective::ActivePieceObjective(const ocp::Problem& problem)
-    : problem_(&problem),
-      table_(problem),
-      g_(largest_piece_count(problem)),
-      w_(largest_piece_count(problem)),
-      gx_(problem.state_dim(), largest_piece_count(problem)),
-      gu_(problem.control_dim(), largest_piece_count(problem)),
-      no_u_(0) {}
+    : problem_(&problem), table_(problem), scratch_(problem), w_(scratch_.g.size()), no_u_(0) {}
 
 double ActivePieceObjective::value(int t,
                                    const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -30,22 +16,13 @@ double ActivePieceObjective::value(int t,
   const ocp::Cost& cost = t < problem_->horizon() ? problem_->stage_cost()
                                                   : problem_->terminal_cost();
   double total = cost.smooth() != nullptr ? cost.smooth()->value(t, x, u) : 0.0;
-  const int m = static_cast<int>(u.size());
   for (int i = 0; i < cost.num_max_terms(); ++i) {
     const detail::TermEntry& e = table_.entry(t, i);
     if (e.kind == detail::TermKind::kControlAbs) {
       total += std::abs(e.a * u[e.index]);
       continue;
     }
-    auto g = g_.head(e.pieces);
-    if (e.kind == detail::TermKind::kAffine) {
-      g = table_.b(e, m);
-      g.noalias() += table_.gx(e).transpose() * x;
-      if (m > 0) g.noalias() += table_.gu(e, m).transpose() * u;
-    } else {
-      cost.max_term(i).values(t, x, u, g);
-    }
-    total += g.maxCoeff();
+    total += table_.evaluate(cost, t, i, e, x, u, false, scratch_).g.maxCoeff();
   }
   return total;
 }
@@ -58,16 +35,39 @@ double ActivePieceObjective::derivatives(int t,
                                          Eigen::Ref<Eigen::MatrixXd> lxx,
                                          Eigen::Ref<Eigen::MatrixXd> lux,
                                          Eigen::Ref<Eigen::MatrixXd> luu) {
+  return evaluate(t, x, u, lx, lu, lxx, lux, luu, true);
+}
+
+double ActivePieceObjective::gradient(int t,
+                                      const Eigen::Ref<const Eigen::VectorXd>& x,
+                                      const Eigen::Ref<const Eigen::VectorXd>& u,
+                                      Eigen::Ref<Eigen::VectorXd> lx,
+                                      Eigen::Ref<Eigen::VectorXd> lu,
+                                      Eigen::Ref<Eigen::MatrixXd> lxx,
+                                      Eigen::Ref<Eigen::MatrixXd> lux,
+                                      Eigen::Ref<Eigen::MatrixXd> luu) {
+  return evaluate(t, x, u, lx, lu, lxx, lux, luu, false);
+}
+
+double ActivePieceObjective::evaluate(int t,
+                                      const Eigen::Ref<const Eigen::VectorXd>& x,
+                                      const Eigen::Ref<const Eigen::VectorXd>& u,
+                                      Eigen::Ref<Eigen::VectorXd> lx,
+                                      Eigen::Ref<Eigen::VectorXd> lu,
+                                      Eigen::Ref<Eigen::MatrixXd> lxx,
+                                      Eigen::Ref<Eigen::MatrixXd> lux,
+                                      Eigen::Ref<Eigen::MatrixXd> luu,
+                                      bool hessians) {
   const ocp::Cost& cost = t < problem_->horizon() ? problem_->stage_cost()
                                                   : problem_->terminal_cost();
-  lx.setZero();
-  lu.setZero();
-  lxx.setZero();
-  lux.setZero();
-  luu.setZero();
+  detail::set_zero(lx);
+  detail::set_zero(lu);
+  detail::set_zero(lxx);
+  detail::set_zero(lux);
+  detail::set_zero(luu);
   double total = 0.0;
-  if (cost.smooth() != nullptr) total = cost.smooth()->add_derivatives(t, x, u, lx, lu, lxx, lux, luu);
-  const int m = static_cast<int>(u.size());
+  if (cost.smooth() != nullptr)
+    total = cost.smooth()->add_derivatives(t, x, u, lx, lu, lxx, lux, luu);
   for (int i = 0; i < cost.num_max_terms(); ++i) {
     const detail::TermEntry& e = table_.entry(t, i);
     if (e.kind == detail::TermKind::kControlAbs) {
@@ -76,29 +76,16 @@ double ActivePieceObjective::derivatives(int t,
       lu[e.index] += v >= 0.0 ? e.a : -e.a;  // first maximiser on ties
       continue;
     }
-    const ocp::MaxTerm& term = cost.max_term(i);
-    const int k = e.pieces;
-    auto g = g_.head(k);
-    auto gx = gx_.leftCols(k);
-    auto gu = gu_.topLeftCorner(m, k);
-    if (e.kind == detail::TermKind::kAffine) {
-      gx = table_.gx(e);
-      gu = table_.gu(e, m);
-      g = table_.b(e, m);
-      g.noalias() += gx.transpose() * x;
-      if (m > 0) g.noalias() += gu.transpose() * u;
-    } else {
-      term.jacobians(t, x, u, g, gx, gu);
-    }
+    const detail::TermPieces p = table_.evaluate(cost, t, i, e, x, u, true, scratch_);
     Eigen::Index active = 0;
-    total += g.maxCoeff(&active);  // first maximiser on ties
-    lx += gx.col(active);
-    lu += gu.col(active);
-    if (e.kind == detail::TermKind::kGeneral && !term.is_affine()) {
-      auto w = w_.head(k);
+    total += p.g.maxCoeff(&active);  // first maximiser on ties
+    lx += p.gx.col(active);
+    lu += p.gu.col(active);
+    if (hessians && e.curved) {
+      auto w = w_.head(e.pieces);
       w.setZero();
       w[active] = 1.0;
-      term.add_weighted_hessians(t, x, u, w, lxx, lux, luu);
+      cost.max_term(i).add_weighted_hessians(t, x, u, w, lxx, lux, luu);
     }
   }
   return total;

@@ -145,6 +145,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         A_(n_, n_),
         B_(n_, m_),
         c_(n_),
+        At_(n_, n_),
+        Bt_(m_, n_),
+        Qxu_(n_, m_),
+        Kt_(n_, m_),
         linear_(problem.dynamics().is_linear()) {
     if (linear_) {
       // x+ = A x + B u + c with A, B, c the same for every t (Dynamics::is_linear()).
@@ -155,6 +159,8 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       A_ = A;
       B_ = B;
       c_ = c;
+      At_ = A_.transpose();
+      Bt_ = B_.transpose();
     }
     Vx_.setZero();
     Vxx_.setZero();
@@ -316,7 +322,8 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       out.objective = J;
       mu *= options_.regularization_decrease;
       if (mu < options_.regularization_min) mu = 0.0;
-      gnorm = derivatives(objective, u, x);
+      // The second derivatives are needed only if another iteration may follow.
+      gnorm = derivatives(objective, u, x, /*hessians=*/it < max_iterations);
       out.gradient_norm = gnorm;
       if (!std::isfinite(gnorm)) {
         out.status = core::Status::kNumericalError;
@@ -366,14 +373,24 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   }
 
  private:
+  // Column t of a trajectory as a fixed-size vector.
+  Eigen::Map<VecX> xcol(Eigen::MatrixXd& x, int t) const { return {x.col(t).data(), n_}; }
+  Eigen::Map<const VecX> xcol(const Eigen::MatrixXd& x, int t) const {
+    return {x.col(t).data(), n_};
+  }
+  Eigen::Map<VecU> ucol(Eigen::MatrixXd& u, int t) const { return {u.col(t).data(), m_}; }
+  Eigen::Map<const VecU> ucol(const Eigen::MatrixXd& u, int t) const {
+    return {u.col(t).data(), m_};
+  }
+
   // x_out(:, t+1) = F_t(x(:, t), u(:, t)); fixed-size products for linear dynamics.
   void step(const ocp::Dynamics& dynamics, int t, const Eigen::MatrixXd& x, const Eigen::MatrixXd& u,
             Eigen::MatrixXd& x_out) {
     if (linear_) {
-      x_next_fixed_.noalias() = A_ * x.col(t);
-      x_next_fixed_.noalias() += B_ * u.col(t);
+      x_next_fixed_.noalias() = A_ * xcol(x, t);
+      x_next_fixed_.noalias() += B_ * ucol(u, t);
       x_next_fixed_ += c_;
-      x_out.col(t + 1) = x_next_fixed_;
+      xcol(x_out, t + 1) = x_next_fixed_;
     } else {
       dynamics.step(t, x.col(t), u.col(t), x_out.col(t + 1));
     }
@@ -394,33 +411,49 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   }
 
   // Derivatives at (x, u) and the exact gradient dJ/du by the adjoint pass; returns its
-  // inf-norm (NaN when anything is not finite).
+  // inf-norm (NaN when anything is not finite). With `hessians` false only the first
+  // derivatives are asked for (StageObjective::gradient) and lxx_, lux_, luu_ are left
+  // unspecified: for the last iterate of a run, where only the gradient norm is needed.
   double derivatives(StageObjective& objective,
                      const ocp::ControlTrajectory& u,
-                     const ocp::StateTrajectory& x) {
+                     const ocp::StateTrajectory& x,
+                     bool hessians = true) {
     const Clock::time_point start = Clock::now();
     const ocp::Dynamics& dynamics = problem_.dynamics();
-    bool finite = true;
     for (int t = 0; t < T_; ++t) {
       if (!linear_ || !linear_cached_) {
         dynamics.linearize(t, x.col(t), u.col(t), x_next_, fx_[t], fu_[t]);
       }
-      objective.derivatives(t, x.col(t), u.col(t), lx_[t], lu_[t], lxx_[t], lux_[t], luu_[t]);
+      if (hessians) {
+        objective.derivatives(t, x.col(t), u.col(t), lx_[t], lu_[t], lxx_[t], lux_[t], luu_[t]);
+      } else {
+        objective.gradient(t, x.col(t), u.col(t), lx_[t], lu_[t], lxx_[t], lux_[t], luu_[t]);
+      }
     }
-    objective.derivatives(T_, x.col(T_), no_u_, lx_[T_], no_lu_, lxx_[T_], no_lux_, no_luu_);
+    if (hessians) {
+      objective.derivatives(T_, x.col(T_), no_u_, lx_[T_], no_lu_, lxx_[T_], no_lux_, no_luu_);
+    } else {
+      objective.gradient(T_, x.col(T_), no_u_, lx_[T_], no_lu_, lxx_[T_], no_lux_, no_luu_);
+    }
     if (linear_) linear_cached_ = true;
     // Adjoint: p_T = lx_T, grad_t = lu_t + fu_t' p_{t+1}, p_t = lx_t + fx_t' p_{t+1}.
     double gnorm = 0.0;
     p_ = lx_[T_];
-    finite = finite && lxx_[T_].allFinite();
+    bool finite = !hessians || lxx_[T_].allFinite();
     for (int t = T_ - 1; t >= 0; --t) {
+      if (!linear_) {
+        At_ = fx_[t].transpose();
+        Bt_ = fu_[t].transpose();
+      }
       grad_u_ = lu_[t];
-      grad_u_.noalias() += fu_[t].transpose() * p_;
-      finite = finite && grad_u_.allFinite() && lxx_[t].allFinite() && lux_[t].allFinite() &&
-               luu_[t].allFinite();
+      grad_u_.noalias() += Bt_ * p_;
+      finite = finite && grad_u_.allFinite();
+      if (hessians) {
+        finite = finite && lxx_[t].allFinite() && lux_[t].allFinite() && luu_[t].allFinite();
+      }
       if (finite) gnorm = std::max(gnorm, grad_u_.cwiseAbs().maxCoeff());
       p_next_ = lx_[t];
-      p_next_.noalias() += fx_[t].transpose() * p_;
+      p_next_.noalias() += At_ * p_;
       p_.swap(p_next_);
     }
     counters.times.derivatives_s += seconds_since(start);
@@ -428,6 +461,8 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   }
 
   // Riccati-like backward pass with Quu + mu I; false when that is not positive definite.
+  // Every product has a column-major left factor (transposes are copied first), so that the
+  // fixed-size products vectorise.
   bool backward(double mu_value, double rcond = 0.0) {
     Vx_ = lx_[T_];
     Vxx_ = lxx_[T_];
@@ -436,64 +471,85 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     for (int t = T_ - 1; t >= 0; --t) {
       const MatXX& A = fx_[t];
       const MatXU& B = fu_[t];
+      if (!linear_) {
+        At_ = A.transpose();
+        Bt_ = B.transpose();
+      }
       Qx_ = lx_[t];
-      Qx_.noalias() += A.transpose() * Vx_;
+      Qx_.noalias() += At_ * Vx_;
       Qu_ = lu_[t];
-      Qu_.noalias() += B.transpose() * Vx_;
+      Qu_.noalias() += Bt_ * Vx_;
       VxxFx_.noalias() = Vxx_ * A;
       VxxFu_.noalias() = Vxx_ * B;
       Qxx_ = lxx_[t];
-      Qxx_.noalias() += A.transpose() * VxxFx_;
+      Qxx_.noalias() += At_ * VxxFx_;
       Qux_ = lux_[t];
-      Qux_.noalias() += B.transpose() * VxxFx_;
+      Qux_.noalias() += Bt_ * VxxFx_;
       Quu_ = luu_[t];
-      Quu_.noalias() += B.transpose() * VxxFu_;
-      Quu_reg_ = Quu_;
-      Quu_reg_.diagonal().array() += mu_value;
-      llt_.compute(Quu_reg_);
-      if (llt_.info() != Eigen::Success) return false;
-      if (rcond > 0.0) {
-        const double ratio = llt_.matrixLLT().diagonal().minCoeff() /
-                             llt_.matrixLLT().diagonal().maxCoeff();
-        if (!(ratio * ratio > rcond)) return false;
-      }
-      VecU& k = k_[t];
-      MatUX& K = K_[t];
-      if constexpr (Nu != Eigen::Dynamic && Nu <= 4) {
-        // Closed-form inverse of the (positive definite, just checked) small Quu: much cheaper
-        // than Eigen's blocked triangular solves for a matrix right-hand side.
-        Quu_inv_.noalias() = Quu_reg_.inverse();
-        k.noalias() = -Quu_inv_ * Qu_;
-        K.noalias() = -Quu_inv_ * Qux_;
-      } else {
-        k = llt_.solve(Qu_);
-        k *= -1.0;
-        K = llt_.solve(Qux_);
-        K *= -1.0;
-      }
+      Quu_.noalias() += Bt_ * VxxFu_;
+      if (!gains(t, mu_value, rcond)) return false;
+      const VecU& k = k_[t];
+      const MatUX& K = K_[t];
       Quu_k_.noalias() = Quu_ * k;
       dV1_ += k.dot(Qu_);
       dV2_ += 0.5 * k.dot(Quu_k_);
+      Qxu_ = Qux_.transpose();
       Vx_ = Qx_;
       Vxx_ = Qxx_;
-      if (mu_value == 0.0) {
+      if (gains_minimise_) {
         // K = -Quu^-1 Qux, k = -Quu^-1 Qu: the general update below reduces to this.
-        Vx_.noalias() += Qux_.transpose() * k;
-        Vxx_.noalias() += Qux_.transpose() * K;
+        Vx_.noalias() += Qxu_ * k;
+        Vxx_.noalias() += Qxu_ * K;
       } else {
-        Vx_.noalias() += K.transpose() * Quu_k_;
-        Vx_.noalias() += K.transpose() * Qu_;
-        Vx_.noalias() += Qux_.transpose() * k;
+        // Vx += K'Quu k + K'Qu + Qux'k, Vxx += K'Quu K + K'Qux + Qux'K.
+        Kt_ = K.transpose();
+        Vx_.noalias() += Kt_ * Quu_k_;
+        Vx_.noalias() += Kt_ * Qu_;
+        Vx_.noalias() += Qxu_ * k;
         QuuK_.noalias() = Quu_ * K;
-        Vxx_.noalias() += K.transpose() * QuuK_;
-        Vxx_.noalias() += K.transpose() * Qux_;
-        Vxx_.noalias() += Qux_.transpose() * K;
+        Vxx_.noalias() += Kt_ * QuuK_;
+        tmp_xx_.noalias() = Qxu_ * K;
+        Vxx_ += tmp_xx_;
+        Vxx_ += tmp_xx_.transpose();
       }
       tmp_xx_ = Vxx_.transpose();
       Vxx_ += tmp_xx_;
       Vxx_ *= 0.5;
       if (!std::isfinite(dV1_)) return false;
     }
+    return true;
+  }
+
+  // The gains of step t from Qu_, Qux_, Quu_: k_[t] = -(Quu + mu I)^-1 Qu,
+  // K_[t] = -(Quu + mu I)^-1 Qux. False when Quu + mu I is not positive definite (or, with
+  // rcond > 0, when its squared Cholesky pivot ratio is at most rcond). Sets gains_minimise_
+  // when the gains minimise the unregularised model exactly (mu = 0), which lets backward()
+  // use the short value update.
+  bool gains(int t, double mu_value, double rcond) {
+    Quu_reg_ = Quu_;
+    Quu_reg_.diagonal().array() += mu_value;
+    llt_.compute(Quu_reg_);
+    if (llt_.info() != Eigen::Success) return false;
+    if (rcond > 0.0) {
+      const double ratio =
+          llt_.matrixLLT().diagonal().minCoeff() / llt_.matrixLLT().diagonal().maxCoeff();
+      if (!(ratio * ratio > rcond)) return false;
+    }
+    VecU& k = k_[t];
+    MatUX& K = K_[t];
+    if constexpr (Nu != Eigen::Dynamic && Nu <= 4) {
+      // Closed-form inverse of the (positive definite, just checked) small Quu: much cheaper
+      // than Eigen's blocked triangular solves for a matrix right-hand side.
+      Quu_inv_.noalias() = Quu_reg_.inverse();
+      k.noalias() = -Quu_inv_ * Qu_;
+      K.noalias() = -Quu_inv_ * Qux_;
+    } else {
+      k = llt_.solve(Qu_);
+      k *= -1.0;
+      K = llt_.solve(Qux_);
+      K *= -1.0;
+    }
+    gains_minimise_ = mu_value == 0.0;
     return true;
   }
 
@@ -506,9 +562,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     x_trial_.col(0) = problem_.x0();
     double J = 0.0;
     for (int t = 0; t < T_; ++t) {
-      dx_ = x_trial_.col(t) - x.col(t);
-      u_trial_.col(t) = u.col(t) + alpha * k_[t];
-      u_trial_.col(t).noalias() += K_[t] * dx_;
+      dx_ = xcol(x_trial_, t) - xcol(x, t);
+      Eigen::Map<VecU> u_t = ucol(u_trial_, t);
+      u_t = ucol(u, t) + alpha * k_[t];
+      u_t.noalias() += K_[t] * dx_;
       J += objective.value(t, x_trial_.col(t), u_trial_.col(t));
       step(dynamics, t, x_trial_, u_trial_, x_trial_);
     }
@@ -582,7 +639,11 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   MatXX A_;
   MatXU B_;
   VecX c_;
+  MatXX At_;        // A' (constant for linear dynamics, else of the step in the backward pass)
+  MatUX Bt_;        // B'
+  MatXU Qxu_, Kt_;  // Qux', K'
   double dV1_ = 0.0, dV2_ = 0.0;
+  bool gains_minimise_ = false;
   bool linear_;
   bool linear_cached_ = false;
 };

@@ -12,14 +12,6 @@
 #include "tron/core/smoothing.hpp"
 
 namespace tron::solvers {
-namespace {
-
-int largest_piece_count(const ocp::Problem& problem) {
-  return std::max({1, problem.stage_cost().max_pieces(), problem.terminal_cost().max_pieces()});
-}
-
-}  // namespace
-
 SmoothedObjective::SmoothedObjective(const ocp::Problem& problem,
                                      const ocp::DualWeights& duals,
                                      double eta)
@@ -29,12 +21,11 @@ SmoothedObjective::SmoothedObjective(const ocp::Problem& problem,
       eta_(eta),
       n_(problem.state_dim()),
       m_(problem.control_dim()),
-      g_(largest_piece_count(problem)),
-      lambda_(largest_piece_count(problem)),
-      gx_(n_, largest_piece_count(problem)),
-      gu_(m_, largest_piece_count(problem)),
-      G_(n_ + m_, largest_piece_count(problem)),
-      scratch_(n_ + m_, largest_piece_count(problem)),
+      pieces_(problem),
+      lambda_(pieces_.g.size()),
+      d_(n_ + m_),
+      G_(n_ + m_, pieces_.g.size()),
+      scratch_(n_ + m_, pieces_.g.size()),
       H_(n_ + m_, n_ + m_) {
   set_eta(eta);
   set_duals(duals);
@@ -59,22 +50,32 @@ void SmoothedObjective::set_duals(const ocp::DualWeights& duals) {
 
 namespace {
 
-// eta log(theta_1 exp(a u / eta) + theta_2 exp(-a u / eta)) and its weights, shifted by the
-// larger exponent (as core::smooth_max, for two pieces).
-inline double smooth_abs(double au, double log_theta1, double log_theta2, double eta,
-                         double* lambda1, double* lambda2) {
-  const double z1 = log_theta1 + au / eta;
-  const double z2 = log_theta2 - au / eta;
+// Two pieces: eta log(theta_1 exp(g_1 / eta) + theta_2 exp(g_2 / eta)) and its weights, shifted
+// by the larger exponent (as core::smooth_max; the first maximiser on ties).
+inline double smooth_max2(double g1,
+                          double g2,
+                          double log_theta1,
+                          double log_theta2,
+                          double eta,
+                          double* lambda1,
+                          double* lambda2) {
+  const double z1 = log_theta1 + g1 / eta;
+  const double z2 = log_theta2 + g2 / eta;
   if (z1 >= z2) {
     const double r = std::exp(z2 - z1);
     *lambda1 = 1.0 / (1.0 + r);
     *lambda2 = r * *lambda1;
-    return au + eta * (log_theta1 + std::log1p(r));
+    return g1 + eta * (log_theta1 + std::log1p(r));
   }
   const double r = std::exp(z1 - z2);
   *lambda2 = 1.0 / (1.0 + r);
   *lambda1 = r * *lambda2;
-  return -au + eta * (log_theta2 + std::log1p(r));
+  return g2 + eta * (log_theta2 + std::log1p(r));
+}
+
+// Log-weights of the terms of step t, one after another (DualWeights stores them flat).
+inline const double* step_log_theta(const ocp::DualWeights& duals, int t, int terms) {
+  return terms > 0 ? duals.log_theta(t, 0).data() : nullptr;
 }
 
 }  // namespace
@@ -85,24 +86,22 @@ double SmoothedObjective::value(int t,
   const ocp::Cost& cost = t < problem_->horizon() ? problem_->stage_cost()
                                                   : problem_->terminal_cost();
   double total = cost.smooth() != nullptr ? cost.smooth()->value(t, x, u) : 0.0;
-  const int m = static_cast<int>(u.size());
-  for (int i = 0; i < cost.num_max_terms(); ++i) {
+  const int terms = cost.num_max_terms();
+  const double* log_theta = step_log_theta(*duals_, t, terms);
+  double l1 = 0.0, l2 = 0.0;
+  for (int i = 0; i < terms; ++i) {
     const detail::TermEntry& e = table_.entry(t, i);
-    const auto log_theta = duals_->log_theta(t, i);
+    const int k = e.pieces;
     if (e.kind == detail::TermKind::kControlAbs) {
-      double l1 = 0.0, l2 = 0.0;
-      total += smooth_abs(e.a * u[e.index], log_theta[0], log_theta[1], eta_, &l1, &l2);
-      continue;
-    }
-    auto g = g_.head(e.pieces);
-    if (e.kind == detail::TermKind::kAffine) {
-      g = table_.b(e, m);
-      g.noalias() += table_.gx(e).transpose() * x;
-      if (m > 0) g.noalias() += table_.gu(e, m).transpose() * u;
+      const double au = e.a * u[e.index];
+      total += smooth_max2(au, -au, log_theta[0], log_theta[1], eta_, &l1, &l2);
     } else {
-      cost.max_term(i).values(t, x, u, g);
+      const auto g = table_.evaluate(cost, t, i, e, x, u, false, pieces_).g;
+      total +=
+          k == 2 ? smooth_max2(g[0], g[1], log_theta[0], log_theta[1], eta_, &l1, &l2)
+                 : core::smooth_max_value(g, Eigen::Map<const Eigen::VectorXd>(log_theta, k), eta_);
     }
-    total += core::smooth_max_value(g, log_theta, eta_);
+    log_theta += k;
   }
   return total;
 }
@@ -115,61 +114,111 @@ double SmoothedObjective::derivatives(int t,
                                       Eigen::Ref<Eigen::MatrixXd> lxx,
                                       Eigen::Ref<Eigen::MatrixXd> lux,
                                       Eigen::Ref<Eigen::MatrixXd> luu) {
+  return evaluate(t, x, u, lx, lu, lxx, lux, luu, true);
+}
+
+double SmoothedObjective::gradient(int t,
+                                   const Eigen::Ref<const Eigen::VectorXd>& x,
+                                   const Eigen::Ref<const Eigen::VectorXd>& u,
+                                   Eigen::Ref<Eigen::VectorXd> lx,
+                                   Eigen::Ref<Eigen::VectorXd> lu,
+                                   Eigen::Ref<Eigen::MatrixXd> lxx,
+                                   Eigen::Ref<Eigen::MatrixXd> lux,
+                                   Eigen::Ref<Eigen::MatrixXd> luu) {
+  return evaluate(t, x, u, lx, lu, lxx, lux, luu, false);
+}
+
+double SmoothedObjective::evaluate(int t,
+                                   const Eigen::Ref<const Eigen::VectorXd>& x,
+                                   const Eigen::Ref<const Eigen::VectorXd>& u,
+                                   Eigen::Ref<Eigen::VectorXd> lx,
+                                   Eigen::Ref<Eigen::VectorXd> lu,
+                                   Eigen::Ref<Eigen::MatrixXd> lxx,
+                                   Eigen::Ref<Eigen::MatrixXd> lux,
+                                   Eigen::Ref<Eigen::MatrixXd> luu,
+                                   bool hessians) {
   const ocp::Cost& cost = t < problem_->horizon() ? problem_->stage_cost()
                                                   : problem_->terminal_cost();
   const int m = static_cast<int>(u.size());  // 0 at the terminal step
-  lx.setZero();
-  lu.setZero();
-  lxx.setZero();
-  lux.setZero();
-  luu.setZero();
+  detail::set_zero(lx);
+  detail::set_zero(lu);
+  detail::set_zero(lxx);
+  detail::set_zero(lux);
+  detail::set_zero(luu);
   double total = 0.0;
   if (cost.smooth() != nullptr) total = cost.smooth()->add_derivatives(t, x, u, lx, lu, lxx, lux, luu);
-  for (int i = 0; i < cost.num_max_terms(); ++i) {
+  const int terms = cost.num_max_terms();
+  const double* log_theta = step_log_theta(*duals_, t, terms);
+  for (int i = 0; i < terms; ++i) {
     const detail::TermEntry& e = table_.entry(t, i);
-    const auto log_theta = duals_->log_theta(t, i);
+    const int k = e.pieces;
+    const double* lt = log_theta;
+    log_theta += k;
+    double l1 = 0.0, l2 = 0.0;
     if (e.kind == detail::TermKind::kControlAbs) {
       // Gradient a (lambda_1 - lambda_2), curvature (1/eta) 4 a^2 lambda_1 lambda_2.
-      double l1 = 0.0, l2 = 0.0;
-      total += smooth_abs(e.a * u[e.index], log_theta[0], log_theta[1], eta_, &l1, &l2);
+      const double au = e.a * u[e.index];
+      total += smooth_max2(au, -au, lt[0], lt[1], eta_, &l1, &l2);
       lu[e.index] += e.a * (l1 - l2);
       luu(e.index, e.index) += 4.0 * e.a * e.a * l1 * l2 / eta_;
       continue;
     }
-    const ocp::MaxTerm& term = cost.max_term(i);
-    const int k = e.pieces;
-    auto g = g_.head(k);
+    const detail::TermPieces p = table_.evaluate(cost, t, i, e, x, u, true, pieces_);
     auto lambda = lambda_.head(k);
-    auto gx = gx_.leftCols(k);
-    auto gu = gu_.topLeftCorner(m, k);
-    if (e.kind == detail::TermKind::kAffine) {
-      gx = table_.gx(e);
-      gu = table_.gu(e, m);
-      g = table_.b(e, m);
-      g.noalias() += gx.transpose() * x;
-      if (m > 0) g.noalias() += gu.transpose() * u;
+    if (k == 2) {
+      // lambda_1 grad g_1 + lambda_2 grad g_2, and the curvature of the log-sum-exp, which for
+      // two pieces is rank one: (lambda_1 lambda_2 / eta) d d' with d = grad g_1 - grad g_2.
+      total += smooth_max2(p.g[0], p.g[1], lt[0], lt[1], eta_, &l1, &l2);
+      lambda[0] = l1;
+      lambda[1] = l2;
+      const double c = l1 * l2 / eta_;
+      for (int r = 0; r < n_; ++r) {
+        lx[r] += l1 * p.gx(r, 0) + l2 * p.gx(r, 1);
+        d_[r] = p.gx(r, 0) - p.gx(r, 1);
+      }
+      bool du_zero = true;
+      for (int r = 0; r < m; ++r) {
+        lu[r] += l1 * p.gu(r, 0) + l2 * p.gu(r, 1);
+        d_[n_ + r] = p.gu(r, 0) - p.gu(r, 1);
+        du_zero = du_zero && d_[n_ + r] == 0.0;
+      }
+      if (hessians && c != 0.0) {
+        for (int col = 0; col < n_; ++col) {
+          const double s = c * d_[col];
+          if (s == 0.0) continue;
+          for (int r = 0; r < n_; ++r) lxx(r, col) += s * d_[r];
+          if (!du_zero) {
+            for (int r = 0; r < m; ++r) lux(r, col) += s * d_[n_ + r];
+          }
+        }
+        if (!du_zero) {
+          for (int col = 0; col < m; ++col) {
+            const double s = c * d_[n_ + col];
+            for (int r = 0; r < m; ++r) luu(r, col) += s * d_[n_ + r];
+          }
+        }
+      }
     } else {
-      term.jacobians(t, x, u, g, gx, gu);
+      total += core::smooth_max(p.g, Eigen::Map<const Eigen::VectorXd>(lt, k), eta_, lambda);
+      core::add_smoothed_gradient(lambda, p.gx, lx);
+      if (m > 0) core::add_smoothed_gradient(lambda, p.gu, lu);
+      if (!hessians) continue;
+      // Curvature of the log-sum-exp over the stacked variable (x, u).
+      auto G = G_.topLeftCorner(n_ + m, k);
+      G.topRows(n_) = p.gx;
+      if (m > 0) G.bottomRows(m) = p.gu;
+      auto H = H_.topLeftCorner(n_ + m, n_ + m);
+      H.setZero();
+      auto scratch = scratch_.topLeftCorner(n_ + m, k);
+      core::add_smoothing_curvature(lambda, G, eta_, H, scratch);
+      lxx += H.topLeftCorner(n_, n_);
+      if (m > 0) {
+        lux += H.bottomLeftCorner(m, n_);
+        luu += H.bottomRightCorner(m, m);
+      }
     }
-    total += core::smooth_max(g, log_theta, eta_, lambda);
-    core::add_smoothed_gradient(lambda, gx, lx);
-    if (m > 0) core::add_smoothed_gradient(lambda, gu, lu);
-    if (e.kind == detail::TermKind::kGeneral && !term.is_affine()) {
-      term.add_weighted_hessians(t, x, u, lambda, lxx, lux, luu);
-    }
-    // Curvature of the log-sum-exp over the stacked variable (x, u).
-    auto G = G_.topLeftCorner(n_ + m, k);
-    G.topRows(n_) = gx;
-    if (m > 0) G.bottomRows(m) = gu;
-    auto H = H_.topLeftCorner(n_ + m, n_ + m);
-    H.setZero();
-    auto scratch = scratch_.topLeftCorner(n_ + m, k);
-    core::add_smoothing_curvature(lambda, G, eta_, H, scratch);
-    lxx += H.topLeftCorner(n_, n_);
-    if (m > 0) {
-      lux += H.bottomLeftCorner(m, n_);
-      luu += H.bottomRightCorner(m, m);
-    }
+    if (hessians && e.curved)
+      cost.max_term(i).add_weighted_hessians(t, x, u, lambda, lxx, lux, luu);
   }
   return total;
 }

@@ -33,17 +33,36 @@ class ActivePieceObjective final : public StageObjective {
                      Eigen::Ref<Eigen::MatrixXd> lux,
                      Eigen::Ref<Eigen::MatrixXd> luu) override;
 
+  double gradient(int t,
+                  const Eigen::Ref<const Eigen::VectorXd>& x,
+                  const Eigen::Ref<const Eigen::VectorXd>& u,
+                  Eigen::Ref<Eigen::VectorXd> lx,
+                  Eigen::Ref<Eigen::VectorXd> lu,
+                  Eigen::Ref<Eigen::MatrixXd> lxx,
+                  Eigen::Ref<Eigen::MatrixXd> lux,
+                  Eigen::Ref<Eigen::MatrixXd> luu) override;
+
   /// True objective of a whole trajectory (x: n x (T+1), u: m x T); no allocation.
   double total(const ocp::StateTrajectory& x, const ocp::ControlTrajectory& u);
 
  private:
+  // derivatives() (hessians = true) and gradient() (false: no second derivatives of the
+  // max-terms).
+  double evaluate(int t,
+                  const Eigen::Ref<const Eigen::VectorXd>& x,
+                  const Eigen::Ref<const Eigen::VectorXd>& u,
+                  Eigen::Ref<Eigen::VectorXd> lx,
+                  Eigen::Ref<Eigen::VectorXd> lu,
+                  Eigen::Ref<Eigen::MatrixXd> lxx,
+                  Eigen::Ref<Eigen::MatrixXd> lux,
+                  Eigen::Ref<Eigen::MatrixXd> luu,
+                  bool hessians);
+
   const ocp::Problem* problem_;
   detail::TermTable table_;
-  Eigen::VectorXd g_;       // piece values (K_max)
-  Eigen::VectorXd w_;       // one-hot weights (K_max)
-  Eigen::MatrixXd gx_;      // n x K_max
-  Eigen::MatrixXd gu_;      // m x K_max
-  Eigen::VectorXd no_u_;    // size 0: the terminal control
+  detail::TermScratch scratch_;  // piece values and Jacobians
+  Eigen::VectorXd w_;            // one-hot weights (K_max)
+  Eigen::VectorXd no_u_;         // size 0: the terminal control
 };
 
 }  // namespace tron::solvers

@@ -41,14 +41,36 @@ class SmoothedObjective final : public StageObjective {
                      Eigen::Ref<Eigen::MatrixXd> lux,
                      Eigen::Ref<Eigen::MatrixXd> luu) override;
 
+  double gradient(int t,
+                  const Eigen::Ref<const Eigen::VectorXd>& x,
+                  const Eigen::Ref<const Eigen::VectorXd>& u,
+                  Eigen::Ref<Eigen::VectorXd> lx,
+                  Eigen::Ref<Eigen::VectorXd> lu,
+                  Eigen::Ref<Eigen::MatrixXd> lxx,
+                  Eigen::Ref<Eigen::MatrixXd> lux,
+                  Eigen::Ref<Eigen::MatrixXd> luu) override;
+
  private:
+  // derivatives() (hessians = true) and gradient() (false: no second derivatives of the
+  // max-terms).
+  double evaluate(int t,
+                  const Eigen::Ref<const Eigen::VectorXd>& x,
+                  const Eigen::Ref<const Eigen::VectorXd>& u,
+                  Eigen::Ref<Eigen::VectorXd> lx,
+                  Eigen::Ref<Eigen::VectorXd> lu,
+                  Eigen::Ref<Eigen::MatrixXd> lxx,
+                  Eigen::Ref<Eigen::MatrixXd> lux,
+                  Eigen::Ref<Eigen::MatrixXd> luu,
+                  bool hessians);
+
   const ocp::Problem* problem_;
   detail::TermTable table_;
   const ocp::DualWeights* duals_;
   double eta_;
   int n_, m_;
-  Eigen::VectorXd g_, lambda_;  // K_max
-  Eigen::MatrixXd gx_, gu_;     // n x K_max, m x K_max
+  detail::TermScratch pieces_;  // piece values and Jacobians
+  Eigen::VectorXd lambda_;      // K_max
+  Eigen::VectorXd d_;           // n+m: difference of two pieces' gradients
   Eigen::MatrixXd G_;           // (n+m) x K_max, stacked piece gradients
   Eigen::MatrixXd scratch_;     // (n+m) x K_max
   Eigen::MatrixXd H_;           // (n+m) x (n+m), smoothing curvature

@@ -28,6 +28,20 @@ class StageObjective {
                              Eigen::Ref<Eigen::MatrixXd> lxx,
                              Eigen::Ref<Eigen::MatrixXd> lux,
                              Eigen::Ref<Eigen::MatrixXd> luu) = 0;
+
+  /// As derivatives() for a caller that needs only s_t, lx and lu (iLQR's gradient at its
+  /// last iterate): lxx, lux, luu are scratch whose contents are unspecified afterwards, which
+  /// lets an implementation skip its second derivatives. Default: derivatives().
+  virtual double gradient(int t,
+                          const Eigen::Ref<const Eigen::VectorXd>& x,
+                          const Eigen::Ref<const Eigen::VectorXd>& u,
+                          Eigen::Ref<Eigen::VectorXd> lx,
+                          Eigen::Ref<Eigen::VectorXd> lu,
+                          Eigen::Ref<Eigen::MatrixXd> lxx,
+                          Eigen::Ref<Eigen::MatrixXd> lux,
+                          Eigen::Ref<Eigen::MatrixXd> luu) {
+    return derivatives(t, x, u, lx, lu, lxx, lux, luu);
+  }
 };
 
 }  // namespace tron::solvers
