@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -37,27 +38,10 @@ std::string known_experiments() {
 
 void run(const RunArguments& args) {
   std::vector<const experiments::Experiment*> selected;
-  if (args.experiment == "all") {
-    for (const experiments::Experiment& e : experiments::experiments()) selected.push_back(&e);
-  } else if (const experiments::Experiment* e = experiments::find_experiment(args.experiment)) {
-    selected.push_back(e);
-  } else {
-    throw UsageError("run: unknown experiment '" + args.experiment + "' (known: " +
-                     known_experiments() + ")");
-  }
-  for (const std::string& solver : args.solvers) {
-    bool known = false;
-    std::string names;
-    for (const experiments::Experiment* e : selected) {
-      for (const std::string& s : e->solvers) {
-        known = known || s == solver;
-        if (names.find(s) == std::string::npos) names += (names.empty() ? "" : ", ") + s;
-      }
-    }
-    if (!known) {
-      throw UsageError("run: unknown solver '" + solver + "' for " + args.experiment +
-                       " (known: " + names + ")");
-    }
+  try {
+    selected = experiments::select_experiments(args.experiment, args.solvers);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("run: ") + e.what());
   }
   experiments::RunOptions options;
   options.out_dir = args.out_dir;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <ostream>
+#include <stdexcept>
 
 #include "experiments/lasso.hpp"
 #include "experiments/trajectory_runs.hpp"
@@ -45,6 +46,35 @@ const Experiment* find_experiment(std::string_view name) {
     if (e.name == name) return &e;
   }
   return nullptr;
+}
+
+std::vector<const Experiment*> select_experiments(const std::string& name,
+                                                  const std::vector<std::string>& solvers) {
+  std::vector<const Experiment*> selected;
+  if (name == "all") {
+    for (const Experiment& e : experiments()) selected.push_back(&e);
+  } else if (const Experiment* e = find_experiment(name)) {
+    selected.push_back(e);
+  } else {
+    std::string known;
+    for (const Experiment& other : experiments()) known += other.name + ", ";
+    throw std::invalid_argument("unknown experiment '" + name + "' (known: " + known + "all)");
+  }
+  for (const std::string& solver : solvers) {
+    bool found = false;
+    std::string known;
+    for (const Experiment* e : selected) {
+      for (const std::string& s : e->solvers) {
+        found = found || s == solver;
+        if (known.find(s) == std::string::npos) known += (known.empty() ? "" : ", ") + s;
+      }
+    }
+    if (!found) {
+      throw std::invalid_argument("unknown solver '" + solver + "' for " + name + " (known: " +
+                                  known + ")");
+    }
+  }
+  return selected;
 }
 
 std::vector<SummaryRow> run_experiments(const std::vector<const Experiment*>& selected,

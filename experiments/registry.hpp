@@ -79,6 +79,13 @@ const std::vector<Experiment>& experiments();
 /// The experiment called `name`, or null.
 const Experiment* find_experiment(std::string_view name);
 
+/// The experiments `name` selects (an experiment's name, or "all" for every one, in order),
+/// after checking that each of `solvers` is run by at least one of them. Throws
+/// std::invalid_argument for an unknown experiment or solver, naming the known ones. The
+/// selection rule of `tron run` and tron.run.
+std::vector<const Experiment*> select_experiments(const std::string& name,
+                                                  const std::vector<std::string>& solvers);
+
 /// Runs the experiments in order and writes out_dir/summary.md with all their rows. Once
 /// options.stopped(), the remaining experiments are not started (the summary has the rows
 /// made so far).

@@ -5,6 +5,7 @@
 // parks exceptions (see callbacks.hpp) instead of throwing them through a solver.
 #include "callbacks.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -31,6 +32,13 @@ py::object element(const py::object& result, int k, int count, const std::string
                           " arrays, got " + std::string(py::repr(result)));
   }
   return result[py::int_(k)];
+}
+
+// The thread ident of Python's main thread (threading.main_thread().ident), looked up once.
+unsigned long main_thread_ident() {
+  static const unsigned long ident =
+      py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+  return ident;
 }
 
 double step_size(double base, double z) { return base * std::max(1.0, std::abs(z)); }
@@ -126,6 +134,38 @@ void CallbackError::rethrow_if_pending() {
 CallbackError::Scope::Scope() : saved_(std::exchange(slot(), nullptr)) {}
 
 CallbackError::Scope::~Scope() { slot() = std::exchange(saved_, nullptr); }
+
+// ---------------------------------------------------------------------------- signals, probe
+
+bool on_python_main_thread() {
+  return PyGILState_Check() && PyThread_get_thread_ident() == main_thread_ident();
+}
+
+bool check_python_signals(bool main_thread) {
+  if (!main_thread) return true;
+  if (CallbackError::pending()) return false;
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() == 0) return true;
+  try {
+    throw py::error_already_set();
+  } catch (...) {
+    CallbackError::capture_current();
+  }
+  return false;
+}
+
+namespace {
+std::atomic<long> g_gil_held{0};
+std::atomic<long> g_gil_released{0};
+}  // namespace
+
+void GilProbe::record() { (PyGILState_Check() ? g_gil_held : g_gil_released).fetch_add(1); }
+void GilProbe::reset() {
+  g_gil_held.store(0);
+  g_gil_released.store(0);
+}
+long GilProbe::held() { return g_gil_held.load(); }
+long GilProbe::released() { return g_gil_released.load(); }
 
 // ---------------------------------------------------------------------------- PyDynamics
 
@@ -287,7 +327,12 @@ PyMaxTerm::PyMaxTerm(py::object values, py::object jacobian, py::object hessians
       k_(num_pieces),
       affine_(affine) {}
 
-PyMaxTerm::PyMaxTerm(const PyMaxTerm& other) : ocp::MaxTerm(other), k_(other.k_), affine_(other.affine_) {
+PyMaxTerm::PyMaxTerm(const PyMaxTerm& other)
+    : ocp::MaxTerm(other),
+      k_(other.k_),
+      affine_(other.affine_),
+      l1_index_(other.l1_index_),
+      l1_weight_(other.l1_weight_) {
   py::gil_scoped_acquire gil;
   values_ = copy_under_gil(other.values_);
   jacobian_ = copy_under_gil(other.jacobian_);
@@ -308,35 +353,78 @@ void PyMaxTerm::values(int t, const ConstRef& x, const ConstRef& u,
   if (!guarded_call([&] { call_values(t, x, u, g); })) g.setConstant(kNaN);
 }
 
+void PyMaxTerm::call_jacobians(int t, const ConstRef& x, const ConstRef& u,
+                               Eigen::Ref<Eigen::VectorXd> g, Eigen::Ref<Eigen::MatrixXd> gx,
+                               Eigen::Ref<Eigen::MatrixXd> gu) const {
+  const Eigen::Index n = x.size();
+  const Eigen::Index m = u.size();
+  call_values(t, x, u, g);
+  if (!jacobian_.is_none()) {
+    const py::object r = jacobian_(t, np(x), np(u));
+    gx = to_matrix(element(r, 0, 2, "MaxTerm.jacobian()"), "MaxTerm.jacobian() gx", k_, n, false)
+             .transpose();
+    const py::object r_u = element(r, 1, 2, "MaxTerm.jacobian()");
+    if (m > 0 || !r_u.is_none()) {
+      gu = to_matrix(r_u, "MaxTerm.jacobian() gu", k_, m, false).transpose();
+    }
+    return;
+  }
+  const Vec z = stack(x, u);
+  Mat jac;
+  jacobian_by_differences(
+      [&](const Vec& zp, Vec& out) { call_values(t, zp.head(n), zp.tail(m), out); }, z, k_, jac);
+  gx = jac.leftCols(n).transpose();
+  gu = jac.rightCols(m).transpose();
+}
+
 void PyMaxTerm::jacobians(int t, const ConstRef& x, const ConstRef& u,
                           Eigen::Ref<Eigen::VectorXd> g, Eigen::Ref<Eigen::MatrixXd> gx,
                           Eigen::Ref<Eigen::MatrixXd> gu) const {
-  const Eigen::Index n = x.size();
-  const Eigen::Index m = u.size();
-  const bool ok = guarded_call([&] {
-    call_values(t, x, u, g);
-    if (!jacobian_.is_none()) {
-      const py::object r = jacobian_(t, np(x), np(u));
-      gx = to_matrix(element(r, 0, 2, "MaxTerm.jacobian()"), "MaxTerm.jacobian() gx", k_, n, false)
-               .transpose();
-      const py::object r_u = element(r, 1, 2, "MaxTerm.jacobian()");
-      if (m > 0 || !r_u.is_none()) {
-        gu = to_matrix(r_u, "MaxTerm.jacobian() gu", k_, m, false).transpose();
-      }
-      return;
-    }
-    const Vec z = stack(x, u);
-    Mat jac;
-    jacobian_by_differences(
-        [&](const Vec& zp, Vec& out) { call_values(t, zp.head(n), zp.tail(m), out); }, z, k_, jac);
-    gx = jac.leftCols(n).transpose();
-    gu = jac.rightCols(m).transpose();
-  });
-  if (!ok) {
+  if (!guarded_call([&] { call_jacobians(t, x, u, g, gx, gu); })) {
     g.setConstant(kNaN);
     gx.setConstant(kNaN);
     gu.setConstant(kNaN);
   }
+}
+
+bool PyMaxTerm::is_control_l1(int* control_index, double* weight) const {
+  if (l1_index_ < 0) return false;
+  if (control_index) *control_index = l1_index_;
+  if (weight) *weight = l1_weight_;
+  return true;
+}
+
+std::string PyMaxTerm::validate(int state_dim, int control_dim, int last_step) const {
+  l1_index_ = -1;
+  if (!affine_ || k_ != 2 || control_dim == 0) return {};
+  py::gil_scoped_acquire gil;
+  try {
+    const Vec x = Vec::Zero(state_dim), u = Vec::Zero(control_dim);
+    Vec g(2);
+    Mat gx(state_dim, 2), gu(control_dim, 2);
+    call_jacobians(0, x, u, g, gx, gu);
+    const double scale = gu.cwiseAbs().maxCoeff();
+    if (!(scale > 0.0) || !std::isfinite(scale)) return {};
+    const double tol = 1e-8 * scale;
+    if (g.cwiseAbs().maxCoeff() > tol || (state_dim > 0 && gx.cwiseAbs().maxCoeff() > tol)) {
+      return {};
+    }
+    int found = -1;
+    for (int i = 0; i < control_dim; ++i) {
+      if (std::abs(gu(i, 0)) <= tol && std::abs(gu(i, 1)) <= tol) continue;
+      if (found >= 0 || !(gu(i, 0) > tol) || std::abs(gu(i, 0) + gu(i, 1)) > tol) return {};
+      found = i;
+    }
+    if (found < 0) return {};
+    const double w = 0.5 * (gu(found, 0) - gu(found, 1));
+    call_values(last_step, Vec::Ones(state_dim), Vec::Ones(control_dim), g);
+    if (std::abs(g(0) - w) > tol || std::abs(g(1) + w) > tol) return {};
+    l1_index_ = found;
+    l1_weight_ = w;
+  } catch (...) {
+    l1_index_ = -1;  // the solve calls the term again and reports the error there
+  }
+  return {};
 }
 
 void PyMaxTerm::add_weighted_hessians(int t, const ConstRef& x, const ConstRef& u,

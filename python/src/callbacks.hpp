@@ -63,6 +63,27 @@ bool guarded_call(Body&& body) {
   }
 }
 
+/// Once per outer iteration of a solve (from its iteration callback, with or without the GIL):
+/// takes the GIL briefly and runs Python's pending signal handlers (PyErr_CheckSignals), so
+/// that Ctrl-C raises KeyboardInterrupt promptly even while C++ runs without the GIL. Returns
+/// false, with the handler's exception parked in CallbackError, when a handler raised (the
+/// solve then stops at the end of its iteration). Only the main thread runs signal handlers:
+/// on `main_thread` false it returns true at once, taking no lock.
+bool check_python_signals(bool main_thread);
+
+/// True when the calling thread (holding the GIL) is Python's main thread.
+bool on_python_main_thread();
+
+/// A test probe (tron._testing.gil_counts): every solve's iteration callback counts whether
+/// its thread held the GIL (PyGILState_Check), so a test can tell, without relying on thread
+/// scheduling, that solves of problems without Python parts run with the GIL released.
+struct GilProbe {
+  static void record();
+  static void reset();
+  static long held();
+  static long released();
+};
+
 /// Finite-difference settings shared by the adaptors: relative steps h_i = step * max(1, |z_i|).
 struct FiniteDifference {
   /// Step for first derivatives (central differences, error O(h^2)): cbrt(machine epsilon).
@@ -155,18 +176,33 @@ class PyMaxTerm final : public ocp::MaxTerm {
                              Eigen::Ref<Eigen::MatrixXd> lxx, Eigen::Ref<Eigen::MatrixXd> lux,
                              Eigen::Ref<Eigen::MatrixXd> luu) const override;
   bool is_affine() const override { return affine_; }
+  /// True for an affine 2-piece term that is w |u_i| = max(w u_i, -w u_i), w > 0, as found
+  /// when the problem validated it (see validate()): ADMM then splits it like the C++ L1 terms.
+  bool is_control_l1(int* control_index, double* weight) const override;
+  /// Accepts every size (shapes are checked at each call); for an affine 2-piece stage term it
+  /// also finds out whether the term is an L1 control term, from its values and Jacobians at
+  /// (t = 0, x = 0, u = 0) (zero values, zero gx, one row i of gu equal to (w, -w), w > 0, up to
+  /// a relative 1e-8 that covers finite differences) and its values at (last_step, 1, 1), which
+  /// must be (w, -w). A callback that raises there makes it "not L1" (the solve reports it).
+  [[nodiscard]] std::string validate(int state_dim, int control_dim, int last_step) const override;
   std::unique_ptr<ocp::MaxTerm> clone() const override;
-
 
  private:
   void call_values(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
                    const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> g) const;
+  // values and Jacobians, throwing what the callbacks raise (GIL held).
+  void call_jacobians(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                      const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> g,
+                      Eigen::Ref<Eigen::MatrixXd> gx, Eigen::Ref<Eigen::MatrixXd> gu) const;
 
   py::object values_;
   py::object jacobian_;
   py::object hessians_;
   int k_;
   bool affine_;
+  // What validate() found: the L1 control component (-1: not an L1 term) and its weight.
+  mutable int l1_index_ = -1;
+  mutable double l1_weight_ = 0.0;
 };
 
 }  // namespace tron::python

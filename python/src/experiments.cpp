@@ -9,18 +9,9 @@
 #include "tron/solvers/ilqr.hpp"
 #include "tron/solvers/tron_ilqr.hpp"
 
-#if __has_include("experiments/satellite.hpp")
-#include "experiments/satellite.hpp"
-#define TRON_PYTHON_HAS_SATELLITE 1
-#endif
-#if __has_include("experiments/needle.hpp")
-#include "experiments/needle.hpp"
-#define TRON_PYTHON_HAS_NEEDLE 1
-#endif
-#if __has_include("experiments/diffdrive.hpp")
 #include "experiments/diffdrive.hpp"
-#define TRON_PYTHON_HAS_DIFFDRIVE 1
-#endif
+#include "experiments/needle.hpp"
+#include "experiments/satellite.hpp"
 
 namespace tron::python {
 
@@ -39,7 +30,6 @@ std::shared_ptr<ProblemHolder> task_problem(const Task& task, const char* name) 
 
 void bind_experiments(py::module_& m) {
   auto e = m.def_submodule("_experiments", "The paper's trajectory tasks as ready problems.");
-#ifdef TRON_PYTHON_HAS_SATELLITE
   e.def("satellite", [](int horizon, int iterations) {
          experiments::SatelliteTask task;
          task.horizon = horizon;
@@ -51,8 +41,6 @@ void bind_experiments(py::module_& m) {
        py::arg("iterations") = experiments::SatelliteTask{}.iterations,
        "Satellite rendezvous (EXPERIMENTS.md section 4): Clohessy-Wiltshire, T = 100, "
        "1/2|u|^2 + 100|u|_1, convex. u0 = (1, 1, 1); solver_options: TRON eta 0.1, duals 0.5.");
-#endif
-#ifdef TRON_PYTHON_HAS_NEEDLE
   e.def("needle", [](int horizon, int iterations) {
          experiments::NeedleTask task;
          task.horizon = horizon;
@@ -63,8 +51,6 @@ void bind_experiments(py::module_& m) {
        }, py::arg("horizon") = experiments::NeedleTask{}.horizon,
        py::arg("iterations") = experiments::NeedleTask{}.iterations,
        "Steerable needle on SE(3) (EXPERIMENTS.md section 3): T = 100, 10|w_t| on the spin rate.");
-#endif
-#ifdef TRON_PYTHON_HAS_DIFFDRIVE
   e.def("diffdrive", [](int horizon, int iterations) {
          experiments::DiffDriveTask task;
          task.horizon = horizon;
@@ -74,7 +60,6 @@ void bind_experiments(py::module_& m) {
        py::arg("iterations") = experiments::DiffDriveTask{}.iterations,
        "Differential drive among 11 obstacles and 4 walls (EXPERIMENTS.md section 2): T = 150, "
        "hinge costs on signed distances.");
-#endif
 }
 
 }  // namespace tron::python

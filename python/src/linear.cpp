@@ -10,14 +10,10 @@
 
 #include "arrays.hpp"
 #include "holders.hpp"
-#if __has_include("tron/io/linear_problem.hpp")
 #include "tron/io/linear_problem.hpp"
-#define TRON_PYTHON_HAS_IO 1
-#endif
 
 namespace tron::python {
 
-#ifdef TRON_PYTHON_HAS_IO
 namespace {
 
 struct LinearProblemHolder final : ProblemHolder {
@@ -215,8 +211,5 @@ CLI's message, naming the field by its JSON path (e.g. 'stage.Q: expected 3 rows
            }, "The terminal fields (None where absent), as in the JSON format.");
 }
 
-#else
-void bind_linear(py::module_&) {}
-#endif
 
 }  // namespace tron::python

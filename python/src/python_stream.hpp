@@ -7,7 +7,9 @@
 
 #include <pybind11/pybind11.h>
 
+#include <initializer_list>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <streambuf>
 #include <string>
@@ -77,5 +79,24 @@ struct LogSink {
     stream = std::make_unique<std::ostream>(buffer.get());
   }
 };
+
+/// Runs `body` (a C++ solve or experiment run; returns a default-constructible value) inside a
+/// CallbackError scope, without the GIL when `release_gil` (problems without Python parts),
+/// then closes `sinks` (their last line written) and re-raises the first exception that a
+/// Python callback, log or signal handler raised meanwhile. The common tail of tron.solve and
+/// tron.run.
+template <typename Body>
+auto call_cpp(bool release_gil, std::initializer_list<LogSink*> sinks, Body&& body) {
+  CallbackError::Scope scope;
+  decltype(body()) out{};
+  {
+    std::optional<py::gil_scoped_release> release;
+    if (release_gil) release.emplace();
+    out = body();
+  }
+  for (LogSink* sink : sinks) *sink = LogSink();
+  CallbackError::rethrow_if_pending();
+  return out;
+}
 
 }  // namespace tron::python

@@ -5,19 +5,15 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
-#include <optional>
+#include <stdexcept>
 
 #include "holders.hpp"
 #include "python_stream.hpp"
 
-#if __has_include("experiments/registry.hpp")
 #include "experiments/registry.hpp"
-#define TRON_PYTHON_HAS_REGISTRY 1
-#endif
 
 namespace tron::python {
 
-#ifdef TRON_PYTHON_HAS_REGISTRY
 namespace {
 
 py::dict row_to_dict(const experiments::SummaryRow& row) {
@@ -47,21 +43,10 @@ py::dict row_to_dict(const experiments::SummaryRow& row) {
 py::list run(const std::string& experiment, std::vector<std::string> solvers, const std::string& out,
              bool quick, const std::string& data, bool figures, py::handle progress, py::handle log) {
   std::vector<const experiments::Experiment*> selected;
-  std::string known;
-  for (const experiments::Experiment& e : experiments::experiments()) known += e.name + ", ";
-  if (experiment == "all") {
-    for (const experiments::Experiment& e : experiments::experiments()) selected.push_back(&e);
-  } else if (const experiments::Experiment* e = experiments::find_experiment(experiment)) {
-    selected.push_back(e);
-  } else {
-    throw py::value_error("experiment: unknown experiment '" + experiment + "' (known: " + known + "all)");
-  }
-  for (const std::string& solver : solvers) {
-    bool found = false;
-    for (const experiments::Experiment* e : selected) {
-      for (const std::string& s : e->solvers) found = found || s == solver;
-    }
-    if (!found) throw py::value_error("solvers: unknown solver '" + solver + "' for " + experiment);
+  try {
+    selected = experiments::select_experiments(experiment, solvers);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string("tron.run: ") + e.what());
   }
   LogSink progress_sink, log_sink;
   progress_sink.set(progress, "progress");
@@ -74,17 +59,15 @@ py::list run(const std::string& experiment, std::vector<std::string> solvers, co
   options.figures = figures;
   options.progress = progress_sink.stream.get();
   options.log = log_sink.stream.get();
-  std::vector<experiments::SummaryRow> rows;
-  {
-    CallbackError::Scope scope;
-    {
-      py::gil_scoped_release release;
-      rows = experiments::run_experiments(selected, options);
-    }
-    progress_sink = LogSink();
-    log_sink = LogSink();
-    CallbackError::rethrow_if_pending();
-  }
+  // Ctrl-C (and an error in a Python log) stops the running solver at the end of its
+  // iteration and the run starts nothing more; the KeyboardInterrupt is then raised here.
+  const bool main_thread = on_python_main_thread();
+  options.stop_requested = [main_thread] {
+    return CallbackError::pending() || !check_python_signals(main_thread);
+  };
+  const std::vector<experiments::SummaryRow> rows =
+      call_cpp(true, {&progress_sink, &log_sink},
+               [&] { return experiments::run_experiments(selected, options); });
   py::list out_rows;
   for (const auto& row : rows) out_rows.append(row_to_dict(row));
   return out_rows;
@@ -103,8 +86,5 @@ inner_iterations, sparsity, min_clearance, goal_distance). solvers: only these (
 quick: shorter runs; data: data file override (lasso CSV); progress / log: True for
 sys.stdout, a file-like object, or False.)doc");
 }
-#else
-void bind_run(py::module_&) {}
-#endif
 
 }  // namespace tron::python

@@ -19,15 +19,9 @@
 #include "tron/ocp/dual_weights.hpp"
 #include "tron/solvers/ilqr.hpp"
 #include "tron/solvers/trajectory_result.hpp"
-#include "tron/solvers/tron_ilqr.hpp"
-#if __has_include("tron/io/result_json.hpp")
 #include "tron/io/result_json.hpp"
-#define TRON_PYTHON_HAS_RESULT_JSON 1
-#endif
-#if __has_include("tron/solvers/admm.hpp")
 #include "tron/solvers/admm.hpp"
-#define TRON_PYTHON_HAS_ADMM 1
-#endif
+#include "tron/solvers/tron_ilqr.hpp"
 
 namespace tron::python {
 
@@ -88,11 +82,17 @@ py::dict record_to_dict(const core::IterationRecord& r) {
   return d;
 }
 
-/// The iteration callback every solve gets: stops the solve when a Python callback failed, and
-/// calls the user's callback(record: dict) -> bool|None (False stops with status user_stop).
+/// The iteration callback every solve gets (built with the GIL held): stops the solve when a
+/// Python callback failed or a signal handler raised (Ctrl-C: KeyboardInterrupt, checked once
+/// per outer iteration on the main thread), and calls the user's callback(record: dict) ->
+/// bool|None (False stops with status user_stop).
 core::IterationCallback make_callback(py::object user) {
-  return [user = std::make_shared<py::object>(std::move(user))](const core::IterationRecord& r) {
+  const bool main_thread = on_python_main_thread();
+  return [user = std::make_shared<py::object>(std::move(user)),
+          main_thread](const core::IterationRecord& r) {
+    GilProbe::record();
     if (CallbackError::pending()) return false;
+    if (!check_python_signals(main_thread)) return false;
     if (user->is_none()) return true;
     bool keep_going = true;
     guarded_call([&] {
@@ -171,6 +171,18 @@ OptionTable<solvers::IlqrOptions> ilqr_fields(SolveExtras* extras) {
   return table;
 }
 
+/// `inner`: the IlqrOptions of the inner solver of TRON or ADMM, as a dict of its fields.
+template <typename Options>
+OptionField<Options> inner_field(const std::string& solver) {
+  return {"inner",
+          [solver](Options& o, py::handle v, const std::string& w) {
+            if (!py::isinstance<py::dict>(v)) throw py::type_error(w + ": expected a dict of IlqrOptions fields");
+            apply_options(ilqr_numeric_fields(), o.inner, py::reinterpret_borrow<py::dict>(v),
+                          "solve(solver='" + solver + "') option 'inner'");
+          },
+          [](const Options& o) -> py::object { return options_to_dict(ilqr_numeric_fields(), o.inner); }};
+}
+
 OptionTable<solvers::TronIlqrOptions> tron_fields(SolveExtras* extras) {
   using O = solvers::TronIlqrOptions;
   OptionTable<O> table = {
@@ -194,19 +206,12 @@ OptionTable<solvers::TronIlqrOptions> tron_fields(SolveExtras* extras) {
       double_field("gap_tolerance", &O::gap_tolerance),
       bool_field("certify", &O::certify),
       double_field("time_limit_s", &O::time_limit_s),
-      {"inner",
-       [](O& o, py::handle v, const std::string& w) {
-         if (!py::isinstance<py::dict>(v)) throw py::type_error(w + ": expected a dict of IlqrOptions fields");
-         apply_options(ilqr_numeric_fields(), o.inner, py::reinterpret_borrow<py::dict>(v),
-                       "solve(solver='tron') option 'inner'");
-       },
-       [](const O& o) -> py::object { return options_to_dict(ilqr_numeric_fields(), o.inner); }},
+      inner_field<O>("tron"),
   };
   add_reporting_fields(table, extras);
   return table;
 }
 
-#ifdef TRON_PYTHON_HAS_ADMM
 OptionTable<solvers::AdmmOptions> admm_fields(SolveExtras* extras) {
   using O = solvers::AdmmOptions;
   OptionTable<O> table = {
@@ -220,25 +225,14 @@ OptionTable<solvers::AdmmOptions> admm_fields(SolveExtras* extras) {
       double_field("rho_balance", &O::rho_balance),
       double_field("rho_factor", &O::rho_factor),
       double_field("time_limit_s", &O::time_limit_s),
-      {"inner",
-       [](O& o, py::handle v, const std::string& w) {
-         if (!py::isinstance<py::dict>(v)) throw py::type_error(w + ": expected a dict of IlqrOptions fields");
-         apply_options(ilqr_numeric_fields(), o.inner, py::reinterpret_borrow<py::dict>(v),
-                       "solve(solver='admm') option 'inner'");
-       },
-       [](const O& o) -> py::object { return options_to_dict(ilqr_numeric_fields(), o.inner); }},
+      inner_field<O>("admm"),
   };
   add_reporting_fields(table, extras);
   return table;
 }
-#endif
 
 const std::vector<std::string>& solver_names() {
-#ifdef TRON_PYTHON_HAS_ADMM
   static const std::vector<std::string> names = {"tron", "ilqr", "admm"};
-#else
-  static const std::vector<std::string> names = {"tron", "ilqr"};
-#endif
   return names;
 }
 
@@ -287,6 +281,14 @@ Options build_options(const OptionTable<Options>& table, const ProblemHolder& pr
   return options;
 }
 
+/// `options` with the solve's log and iteration callback (make_callback) put in.
+template <typename Options>
+Options with_reporting(Options options, const SolveExtras& extras) {
+  options.log = extras.log.stream.get();
+  options.callback = make_callback(extras.callback);
+  return options;
+}
+
 std::shared_ptr<PyResult> solve(const ProblemHolder& problem, const std::string& solver,
                                 py::handle u0_arg, py::handle duals_arg, py::kwargs kwargs) {
   check_solver(solver);
@@ -300,49 +302,36 @@ std::shared_ptr<PyResult> solve(const ProblemHolder& problem, const std::string&
   }
 
   SolveExtras extras;
+  // Options are read with the GIL held; problems without Python parts then solve without it
+  // (the log and callback adaptors take it when they call Python).
+  const bool release_gil = !problem.python;
   solvers::TrajectoryResult result;
-  CallbackError::Scope scope;
-  {
-    // Problems without Python parts run without the GIL; the log and callback adaptors take it
-    // when they call Python.
-    std::optional<py::gil_scoped_release> release;
-    if (solver == "tron") {
-      auto options = build_options(tron_fields(&extras), problem, solver, kwargs);
-      options.log = extras.log.stream.get();
-      options.callback = make_callback(extras.callback);
-      if (!problem.python) release.emplace();
+  if (solver == "tron") {
+    auto options = with_reporting(build_options(tron_fields(&extras), problem, solver, kwargs), extras);
+    result = call_cpp(release_gil, {&extras.log}, [&] {
       solvers::TronIlqr tron(p, std::move(options));
-      result = duals ? tron.solve(u0, *duals) : tron.solve(u0);
-    } else if (solver == "ilqr") {
-      auto options = build_options(ilqr_fields(&extras), problem, solver, kwargs);
-      options.log = extras.log.stream.get();
-      options.callback = make_callback(extras.callback);
-      if (!problem.python) release.emplace();
+      return duals ? tron.solve(u0, *duals) : tron.solve(u0);
+    });
+  } else if (solver == "ilqr") {
+    auto options = with_reporting(build_options(ilqr_fields(&extras), problem, solver, kwargs), extras);
+    result = call_cpp(release_gil, {&extras.log}, [&] {
       solvers::Ilqr ilqr(p, std::move(options));
-      result = ilqr.solve(u0);
-    } else {
-#ifdef TRON_PYTHON_HAS_ADMM
-      auto options = build_options(admm_fields(&extras), problem, solver, kwargs);
-      options.log = extras.log.stream.get();
-      options.callback = make_callback(extras.callback);
-      if (!problem.python) release.emplace();
+      return ilqr.solve(u0);
+    });
+  } else {
+    auto options = with_reporting(build_options(admm_fields(&extras), problem, solver, kwargs), extras);
+    result = call_cpp(release_gil, {&extras.log}, [&] {
       solvers::Admm admm(p, std::move(options));
-      result = admm.solve(u0);
-#endif
-    }
+      return admm.solve(u0);
+    });
   }
-  extras.log.stream.reset();
-  extras.log.buffer.reset();
-  CallbackError::rethrow_if_pending();
   return make_result(std::move(result));
 }
 
 py::dict default_options(const std::string& solver) {
   check_solver(solver);
   if (solver == "tron") return options_to_dict(tron_fields(nullptr), solvers::TronIlqrOptions{});
-#ifdef TRON_PYTHON_HAS_ADMM
   if (solver == "admm") return options_to_dict(admm_fields(nullptr), solvers::AdmmOptions{});
-#endif
   return options_to_dict(ilqr_fields(nullptr), solvers::IlqrOptions{});
 }
 
@@ -362,11 +351,9 @@ py::dict options_dict(const solvers::TronIlqrOptions& options) {
 py::dict options_dict(const solvers::IlqrOptions& options) {
   return without_reporting(options_to_dict(ilqr_fields(nullptr), options));
 }
-#ifdef TRON_PYTHON_HAS_ADMM
 py::dict options_dict(const solvers::AdmmOptions& options) {
   return without_reporting(options_to_dict(admm_fields(nullptr), options));
 }
-#endif
 
 void bind_solve(py::module_& m) {
   py::class_<ocp::DualWeights>(m, "DualWeights", R"doc(
@@ -426,22 +413,21 @@ status (a word such as 'converged'), message, counts, times, history and TRON's 
       .def_property_readonly("duals", [](const PyResult& r) { return duals_or_none(r.result); },
                              "TRON's final DualWeights (None for other solvers).")
       .def_property_readonly("usable", [](const PyResult& r) { return r.result.usable(); })
-#ifdef TRON_PYTHON_HAS_RESULT_JSON
       .def("to_json", [](const PyResult& r) { return io::result_to_json(r.result); },
            "The result as the JSON text `tron solve --out` writes.")
       .def("write_json", [](const PyResult& r, py::object path) {
              io::write_result_json(py::str(py::module_::import("os").attr("fspath")(path)), r.result);
            }, py::arg("path"), "Writes to_json() to a file atomically, as `tron solve --out` does.")
-#endif
-      .def("__repr__", [](const PyResult& r) {
-             return "<tron.Result solver=" + r.result.solver + " status=" +
-                    std::string(core::to_string(r.result.status)) + " objective=" +
-                    std::to_string(r.result.objective) + " iterations=" + std::to_string(r.result.iterations) + ">";
-           });
+      .def("brief_report", [](const PyResult& r) { return r.result.brief_report(); },
+           "One line: solver, status, iterations, initial and final objective, time.")
+      .def("full_report", [](const PyResult& r) { return r.result.full_report(); },
+           "Several lines: problem size, objective initial/final, lower bound and gap, counts, "
+           "time breakdown, termination and message.")
+      .def("__repr__", [](const PyResult& r) { return "<tron.Result " + r.result.brief_report() + ">"; });
 
   m.def("solve", &solve, py::arg("problem"), py::arg("solver") = "tron", py::arg("u0") = py::none(),
         py::arg("duals") = py::none(), R"doc(
-Solves `problem` with `solver` ('tron' or 'ilqr') from controls u0 (T, m) (default
+Solves `problem` with `solver` ('tron', 'ilqr' or 'admm') from controls u0 (T, m) (default
 problem.u0) and, for TRON, optional initial duals (a DualWeights from an earlier result).
 Options are keyword arguments named as the C++ Options fields (see tron.default_options);
 problem.solver_options[solver] supplies defaults first. Unknown names raise TypeError, invalid

@@ -4,12 +4,13 @@
 // against. unicycle(): x = (px, py, heading), u = (speed, turn rate), one Euler step
 //   px' = px + dt v cos(h),  py' = py + dt v sin(h),  h' = h + dt w,
 // with Jacobians by ocp's automatic differentiation; stage cost u'Ru + sum_i l1_i |u_i|,
-// terminal cost (x - goal)'Q(x - goal).
+// terminal cost (x - goal)'Q(x - goal). gil_counts(): the GIL probe of callbacks.hpp.
 #include <pybind11/stl.h>
 
 #include <cmath>
 
 #include "arrays.hpp"
+#include "callbacks.hpp"
 #include "holders.hpp"
 #include "tron/ocp/autodiff.hpp"
 #include "tron/ocp/max_terms.hpp"
@@ -55,6 +56,13 @@ void bind_testing(py::module_& m) {
        }, py::arg("horizon"), py::arg("dt"), py::arg("x0"), py::arg("goal"), py::arg("R"),
        py::arg("Q"), py::arg("l1_u"),
        "The C++ unicycle: Euler steps, stage u'Ru + l1_u'|u|, terminal (x-goal)'Q(x-goal).");
+  t.def("gil_counts", [](bool reset) {
+         const auto counts = py::make_tuple(GilProbe::held(), GilProbe::released());
+         if (reset) GilProbe::reset();
+         return counts;
+       }, py::arg("reset") = true,
+       "(held, released): how many solver iteration callbacks ran with and without the GIL "
+       "since the last reset; resets the counts unless reset=False.");
 }
 
 }  // namespace tron::python

@@ -148,3 +148,23 @@ def test_cli_and_python_reject_bad_problems_with_the_same_message(cli, tmp_path)
     assert str(python_error.value) in run.stderr
     with pytest.raises(ValueError, match="stage.Q"):
         tron.LinearProblem.from_json(text)
+
+
+def test_result_reports_describe_the_result():
+    problem = l1_problem()
+    result = tron.solve(problem)
+    brief = result.brief_report()
+    assert "\n" not in brief.strip()
+    assert brief.startswith("tron: " + result.status)
+    assert f"{result.iterations} iterations ({result.inner_iterations} inner)" in brief
+    assert f"{result.objective:.10e}" in brief and f"{result.initial_objective:.10e}" in brief
+    assert repr(result) == f"<tron.Result {brief}>"
+    full = result.full_report()
+    assert full.startswith("tron report\n")
+    assert f"T = {problem.horizon}, n = {problem.state_dim}, m = {problem.control_dim}" in full
+    assert f"final {result.objective:.12e}" in full
+    assert f"lower bound {result.lower_bound:.12e}" in full
+    assert f"{result.iterations} outer, {result.inner_iterations} inner iterations" in full
+    assert result.message in full
+    # Other solvers report under their own name.
+    assert tron.solve(problem, solver="ilqr").brief_report().startswith("ilqr: ")

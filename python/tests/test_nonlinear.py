@@ -106,3 +106,41 @@ def test_unicycle_with_l1_controls_matches_the_cpp_problem(variant):
     assert result.objective == pytest.approx(cpp_unicycle().objective(result.u), rel=1e-12)
     assert abs(result.objective - reference.objective) <= 1e-6 * max(1.0, abs(reference.objective))
     assert result.objective < problem.objective(problem.u0)
+
+
+@pytest.mark.parametrize("variant", ["finite_differences", "analytic"])
+def test_admm_splits_python_l1_terms_as_it_splits_the_cpp_ones(variant):
+    # The Python max(w u_i, -w u_i) terms are recognised as L1 control terms, with the weights
+    # of the C++ abs_control terms, so ADMM runs the same iterations on both problems.
+    if variant == "analytic":
+        problem = python_unicycle(jacobian=unicycle_jacobian, derivatives=True)
+    else:
+        problem = python_unicycle()
+    options = dict(rho=1.0, max_iterations=200)
+    reference = tron.solve(cpp_unicycle(), solver="admm", **options)
+    result = tron.solve(problem, solver="admm", **options)
+    assert reference.status in ("converged", "max_iterations"), reference.message
+    assert result.status == reference.status, result.message
+    assert result.objective == pytest.approx(cpp_unicycle().objective(result.u), rel=1e-12)
+    assert abs(result.objective - reference.objective) <= 1e-6 * max(1.0, abs(reference.objective))
+    assert result.objective < problem.objective(problem.u0)
+
+
+def test_admm_refuses_python_max_terms_that_are_not_l1_control_terms():
+    dynamics = tron.Dynamics(unicycle_step, state_dim=3, control_dim=2)
+    effort = tron.SmoothCost(lambda t, x, u: float(u @ R @ u))
+    not_l1 = [
+        # Not symmetric (max(w u_0, -2w u_0)), on the state, with an offset, two components.
+        tron.MaxTerm(lambda t, x, u: np.array([0.1 * u[0], -0.2 * u[0]]), num_pieces=2, affine=True),
+        tron.MaxTerm(lambda t, x, u: np.array([0.1 * x[0], -0.1 * x[0]]), num_pieces=2, affine=True),
+        tron.MaxTerm(lambda t, x, u: np.array([0.1 * u[0] + 1, -0.1 * u[0]]), num_pieces=2, affine=True),
+        tron.MaxTerm(lambda t, x, u: np.array([u[0] + u[1], -u[0] - u[1]]), num_pieces=2, affine=True),
+        # L1 at t = 0 only, and an L1 term not declared affine.
+        tron.MaxTerm(lambda t, x, u: np.array([0.1 * u[0], -0.1 * u[0]]) * (t == 0), num_pieces=2,
+                     affine=True),
+        tron.MaxTerm(lambda t, x, u: np.array([0.1 * u[0], -0.1 * u[0]]), num_pieces=2),
+    ]
+    for term in not_l1:
+        problem = tron.Problem(T, X0, dynamics, tron.Cost(smooth=effort, max_terms=[term]))
+        with pytest.raises(ValueError, match="L1"):
+            tron.solve(problem, solver="admm", max_iterations=2)
