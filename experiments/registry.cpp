@@ -37,6 +37,8 @@ const std::vector<Experiment>& experiments() {
        {"tron", "tron_paper", "ilqr", "admm"}, &run_needle},
       {"satellite", "satellite rendezvous (Fig. 5): TRON, iLQR, ADMM",
        {"tron", "tron_paper", "ilqr", "admm"}, &run_satellite},
+      {"satellite-limited", "satellite with thrust limits |u_i| <= 5e-3: TRON, iLQR, ADMM",
+       {"tron", "tron_paper", "ilqr", "admm"}, &run_satellite_limited},
   };
   return table;
 }

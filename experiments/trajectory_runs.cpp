@@ -16,6 +16,7 @@
 #include "experiments/needle.hpp"
 #include "experiments/output.hpp"
 #include "experiments/satellite.hpp"
+#include "experiments/satellite_limited.hpp"
 #include "tron/io/result_json.hpp"
 #include "tron/solvers/admm.hpp"
 #include "tron/solvers/ilqr.hpp"
@@ -184,6 +185,14 @@ std::vector<SummaryRow> run_satellite(const RunOptions& options) {
   if (options.quick) task.iterations = 30;
   const ocp::Problem problem = task.problem();
   return run_task("satellite", problem, Eigen::VectorXd::Zero(6),
+                  standard_runs(task, problem, true, options), {}, options);
+}
+
+std::vector<SummaryRow> run_satellite_limited(const RunOptions& options) {
+  SatelliteLimitedTask task;
+  if (options.quick) task.iterations = 30;
+  const ocp::Problem problem = task.problem();
+  return run_task("satellite-limited", problem, Eigen::VectorXd::Zero(6),
                   standard_runs(task, problem, true, options), {}, options);
 }
 

@@ -23,6 +23,8 @@ std::vector<SummaryRow> run_diffdrive(const RunOptions& options);
 std::vector<SummaryRow> run_needle(const RunOptions& options);
 /// Satellite: TRON, tron_paper, iLQR and ADMM (quick: 30 iterations each).
 std::vector<SummaryRow> run_satellite(const RunOptions& options);
+/// Satellite with thrust limits |u_i| <= 5e-3 (satellite_limited.hpp): the same four solvers.
+std::vector<SummaryRow> run_satellite_limited(const RunOptions& options);
 
 /// What the summary and the result file report besides the solver's own fields.
 struct TrajectoryMetrics {

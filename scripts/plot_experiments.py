@@ -125,7 +125,7 @@ def plot_task(root, task):
     elif task == "needle":
         plot_controls(folder, results, "spin.png", "needle: spin rate", "w_t [rad/s]",
                       lambda ut: ut[1])
-    elif task == "satellite":
+    elif task in ("satellite", "satellite-limited"):
         plot_controls(folder, results, "l1.png", "satellite: L1 norm of the thrust",
                       "|u_t|_1", lambda ut: sum(abs(v) for v in ut))
 

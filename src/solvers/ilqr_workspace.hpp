@@ -539,10 +539,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   bool gains(int t, double mu_value, double rcond) {
     Quu_reg_ = Quu_;
     Quu_reg_.diagonal().array() += mu_value;
-    if (problem_.has_control_bounds()) {
-      gains_minimise_ = false;
-      return box_gains(t);
-    }
+    if (problem_.has_control_bounds()) box_k_ = k_[t];  // the box QP's warm start
     llt_.compute(Quu_reg_);
     if (llt_.info() != Eigen::Success) return false;
     if (rcond > 0.0) {
@@ -563,6 +560,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       k *= -1.0;
       K = llt_.solve(Qux_);
       K *= -1.0;
+    }
+    if (problem_.has_control_bounds() && !inside_box(t)) {
+      gains_minimise_ = false;
+      return box_gains(t);
     }
     gains_minimise_ = mu_value == 0.0;
     return true;
@@ -592,13 +593,13 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
 
   // Control bounds (Tassa, Mansard & Todorov 2014): k_t solves the box QP
   //   min 0.5 k'(Quu + mu I)k + Qu'k  s.t.  u_min - u_t <= k <= u_max - u_t
-  // by projected Newton, warm-started from the previous iteration's k_t; K_t = -H_ff^-1 Qux on
-  // the free rows and 0 on the clamped ones. False when H_ff is not positive definite.
+  // by projected Newton, warm-started from the previous iteration's k_t (saved in box_k_ by
+  // gains()); K_t = -H_ff^-1 Qux on the free rows and 0 on the clamped ones. Called only when
+  // the unconstrained step leaves the box. False when H_ff is not positive definite.
   bool box_gains(int t) {
     const auto u_t = u_linearized_->col(t);
     box_lo_ = problem_.control_min() - u_t;
     box_hi_ = problem_.control_max() - u_t;
-    box_k_ = k_[t];
     const BoxQpStatus status = box_qp_.solve(Quu_reg_, Qu_, box_lo_, box_hi_, box_k_);
     if (status == BoxQpStatus::kNotPositiveDefinite) return false;
     k_[t] = box_k_;
@@ -614,6 +615,18 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     K = box_qp_.free_factor().solve(box_rhs_);
     K *= -1.0;
     return box_k_.allFinite();
+  }
+
+  // True when u_t + k_t (k_t the unconstrained minimiser of the step's model) lies in the box:
+  // then it solves the box QP too and the unconstrained gains stand.
+  bool inside_box(int t) const {
+    const auto u_t = u_linearized_->col(t);
+    const VecU& k = k_[t];
+    for (int i = 0; i < m_; ++i) {
+      const double v = u_t[i] + k[i];
+      if (!(v >= problem_.control_min()[i] && v <= problem_.control_max()[i])) return false;
+    }
+    return true;
   }
 
   // Inf-norm of the KKT residual of the box at u_t for the gradient grad_u_: a component at a

@@ -19,7 +19,7 @@ namespace tron::solvers {
 namespace {
 
 // Control-limited iLQR iterations spent on the Lagrangian's minimiser over the box.
-constexpr int kBoxBoundIterations = 50;
+constexpr int kBoxBoundIterations = 3;
 constexpr double kInfiniteTime = std::numeric_limits<double>::infinity();
 
 int largest_piece_count(const ocp::Problem& problem) {
@@ -268,16 +268,29 @@ DualCheck LqCertificate::evaluate(const ocp::DualWeights& duals,
   if (s.problem->has_control_bounds()) {
     // The Lagrangian's minimiser over the box is not one Riccati pass: iterate control-limited
     // iLQR on it (warm-started at u) and correct its value by the linearisation bound.
+    // Stop at a projected gradient whose effect on the bound, at most gradient * (sum of the
+    // box widths), is below 1e-10 |L(u)|: the linearisation term then costs nothing visible.
+    const ocp::Problem& P = *s.problem;
+    double here = 0.0;
+    for (int t = 0; t < P.horizon(); ++t) here += s.lagrangian.value(t, x.col(t), u.col(t));
+    here += s.lagrangian.value(P.horizon(), x.col(P.horizon()), s.no_u);
+    const double widths = P.horizon() * (P.control_max() - P.control_min()).sum();
+    const double tolerance = 1e-10 * std::max(1.0, std::abs(here)) / widths;
+    // One step first (TRON's iterate is near the minimiser late in a solve), more only when
+    // the bound is still loose. Every bound computed is valid; the best is kept.
     s.u_star = u;
-    s.workspace->mu = 0.0;
-    const IlqrRun run = s.workspace->run(s.lagrangian, s.u_star, s.x_star, 0.0,
-                                         kBoxBoundIterations, kInfiniteTime, nullptr);
-    // The bound holds at any v in the box (only convexity is used), converged or not.
-    value = run.objective;
-    out.lower_bound = std::isfinite(value) && s.x_star.allFinite() && s.u_star.allFinite()
-                          ? s.box_bound(value)
-                          : -std::numeric_limits<double>::infinity();
-    if (!std::isfinite(out.lower_bound)) out.lower_bound = -std::numeric_limits<double>::infinity();
+    out.lower_bound = -std::numeric_limits<double>::infinity();
+    for (const int iterations : {1, kBoxBoundIterations}) {
+      s.workspace->mu = 0.0;
+      const IlqrRun run = s.workspace->run(s.lagrangian, s.u_star, s.x_star, tolerance,
+                                           iterations, kInfiniteTime, nullptr);
+      // The bound holds at any v in the box (only convexity is used), converged or not.
+      value = run.objective;
+      if (!std::isfinite(value) || !s.x_star.allFinite() || !s.u_star.allFinite()) break;
+      const double box = s.box_bound(value);
+      if (std::isfinite(box)) out.lower_bound = std::max(out.lower_bound, box);
+      if (value - box <= 1e-10 * std::max(1.0, std::abs(value))) break;
+    }
     return out;
   }
   out.strictly_convex =
