@@ -178,52 +178,18 @@ TEST(IlqrStress, AllWeightsZero) {
 // equal constants adds its constant. The optimum is the soft-thresholding one plus T * 1.5.
 TEST(IlqrStress, ExactlyTiedPieces) {
   const double w = 0.5;
-  ocp::Cost stage;
-  stage.set_smooth(std::make_unique<ocp::QuadraticCost>(scalar(1.0), scalar(1.0)));
-  Eigen::MatrixXd au(1, 4);
-  au << w, w, -w, -w;
-  stage.add_max_term(std::make_unique<ocp::AffineMaxTerm>(Eigen::MatrixXd(0, 4), au, Eigen::VectorXd::Zero(4)));
-  stage.add_max_term(std::make_unique<ocp::AffineMaxTerm>(Eigen::MatrixXd(0, 3), Eigen::MatrixXd(0, 3),
-                                                          Eigen::VectorXd::Constant(3, 1.5)));
-  ocp::Cost terminal;
-  terminal.set_smooth(std::make_unique<ocp::QuadraticCost>(scalar(1.0)));
-  const ocp::Problem problem(1, Eigen::VectorXd::Constant(1, 2.0),
-                             std::make_unique<ocp::LinearDynamics>(scalar(1.0), scalar(1.0)),
-                             std::move(stage), std::move(terminal));
+  const ocp::Problem problem = tied_pieces_problem(w);
   for (double u0 : {0.0, -1.0, 0.25}) {  // 0 sits exactly on the tie of all four pieces
     SCOPED_TRACE(u0);
     Ilqr ilqr(problem);
     const TrajectoryResult r = ilqr.solve(Eigen::MatrixXd::Constant(1, 1, u0));
     expect_consistent(problem, r);
     EXPECT_TRUE(ended_normally(r.status)) << r.message;
-    const double J = one_step_l1_optimum(2.0, 1.0, 1.0, 1.0, 1.0, w, 1.0).second + 1.5;
-    EXPECT_LE(relative_gap(r.objective, J), 1e-6);
+    EXPECT_LE(relative_gap(r.objective, tied_pieces_optimum(w)), 1e-6);
   }
 }
 
 // ---- dynamics that blow up ------------------------------------------------------------------------
-
-// x+ = x^2 + u: doubly exponential growth once |x| > 1; every rollout from x0 = 2 overflows.
-struct Squaring {
-  template <class S>
-  void operator()(const Eigen::Matrix<S, 1, 1>& x, const Eigen::Matrix<S, 1, 1>& u,
-                  Eigen::Matrix<S, 1, 1>& next) const {
-    next[0] = x[0] * x[0] + u[0];
-  }
-};
-
-ocp::Problem squaring_problem(double x0, int T, double target) {
-  ocp::Cost stage;
-  stage.set_smooth(std::make_unique<ocp::QuadraticCost>(scalar(0.0), scalar(1e-3)));
-  stage.add_max_term(ocp::abs_control(0, 1e-3));
-  ocp::Cost terminal;
-  auto final_cost = std::make_unique<ocp::QuadraticCost>(scalar(1.0));
-  final_cost->set_state_reference(Eigen::VectorXd::Constant(1, target));
-  terminal.set_smooth(std::move(final_cost));
-  return ocp::Problem(T, Eigen::VectorXd::Constant(1, x0),
-                      std::make_unique<ocp::AutoDiffDynamics<Squaring, 1, 1>>(),
-                      std::move(stage), std::move(terminal));
-}
 
 // The initial guess itself overflows: no finite iterate exists, so the status says
 // numerical_error and the objective is +inf (never NaN, never a finite number passed off).
@@ -231,11 +197,7 @@ TEST(IlqrStress, InitialRolloutOverflowIsNumericalError) {
   const ocp::Problem problem = squaring_problem(2.0, 20, 0.0);
   ASSERT_FALSE(std::isfinite(problem.objective(Eigen::MatrixXd::Zero(1, 20))));
   Ilqr ilqr(problem);
-  const TrajectoryResult r = ilqr.solve(Eigen::MatrixXd::Zero(1, 20));
-  EXPECT_EQ(r.status, Status::kNumericalError) << r.message;
-  EXPECT_FALSE(std::isnan(r.objective));
-  EXPECT_EQ(r.objective, std::numeric_limits<double>::infinity());
-  EXPECT_FALSE(r.message.empty());
+  expect_overflow_reported(ilqr.solve(Eigen::MatrixXd::Zero(1, 20)));
 }
 
 // From a finite start near the unstable fixed point x = 1 (stable region |x| < 1), large steps
@@ -288,8 +250,7 @@ TEST(IlqrStress, IterationLimitStopsWithPartialResult) {
   options.max_iterations = 1;
   Ilqr ilqr(problem, options);
   const TrajectoryResult r = ilqr.solve(Eigen::MatrixXd::Zero(1, 15));
-  expect_consistent(problem, r);
-  EXPECT_EQ(r.status, Status::kMaxIterations) << r.message;
+  expect_partial_result(problem, r, Status::kMaxIterations);
   EXPECT_EQ(r.iterations, 1);
   EXPECT_FALSE(r.history.empty());
 }
@@ -299,9 +260,7 @@ TEST(IlqrStress, TimeLimitStopsWithPartialResult) {
   IlqrOptions options;
   options.time_limit_s = 1e-9;
   Ilqr ilqr(problem, options);
-  const TrajectoryResult r = ilqr.solve(Eigen::MatrixXd::Zero(1, 10000));
-  expect_consistent(problem, r);
-  EXPECT_EQ(r.status, Status::kTimeLimit) << r.message;
+  expect_partial_result(problem, ilqr.solve(Eigen::MatrixXd::Zero(1, 10000)), Status::kTimeLimit);
 }
 
 // The callback (how SIGINT reaches a solver) stops it at the end of an iteration.
@@ -309,14 +268,10 @@ TEST(IlqrStress, CallbackStopsWithPartialResult) {
   const ocp::Problem problem = squaring_problem(0.5, 15, 0.9);
   IlqrOptions options;
   int calls = 0;
-  options.callback = [&calls](const core::IterationRecord& record) {
-    ++calls;
-    return record.iteration < 2;
-  };
+  options.callback = stop_after(2, &calls);
   Ilqr ilqr(problem, options);
   const TrajectoryResult r = ilqr.solve(Eigen::MatrixXd::Zero(1, 15));
-  expect_consistent(problem, r);
-  EXPECT_EQ(r.status, Status::kUserStop) << r.message;
+  expect_partial_result(problem, r, Status::kUserStop);
   EXPECT_EQ(calls, 3);  // rows 0, 1 and 2
   EXPECT_LE(r.iterations, 2);
 }

@@ -139,6 +139,21 @@ int wait_exit(pid_t pid, double timeout_s) {
   return -1;
 }
 
+// What an interrupted command must have written: status interrupted, the best iterate so far
+// (finite, at least one and fewer than `budget` iterations, no worse than the initial guess),
+// its objective the true objective of the controls written.
+void expect_interrupted_result(const io::ResultFile& file, const ocp::Problem& problem,
+                               int budget) {
+  EXPECT_EQ(file.result.status, core::Status::kInterrupted);
+  ASSERT_TRUE(std::isfinite(file.result.objective));
+  EXPECT_GE(file.result.iterations, 1);
+  EXPECT_LT(file.result.iterations, budget);
+  const double recomputed = problem.objective(file.result.u);
+  EXPECT_LE(std::abs(recomputed - file.result.objective),
+            1e-9 * std::max(1.0, std::abs(recomputed)));
+  EXPECT_LE(file.result.objective, file.result.initial_objective);
+}
+
 TEST(Sigint, SolveWritesTheBestResultWithStatusInterrupted) {
   const std::string dir = fresh_dir("sigint_once");
   const std::string problem_path = dir + "/problem.json";
@@ -154,16 +169,8 @@ TEST(Sigint, SolveWritesTheBestResultWithStatusInterrupted) {
   ASSERT_NE(code, -1) << "tron solve did not stop within 60 s of SIGINT; log:\n" << log;
   EXPECT_EQ(code, 130) << log;
 
-  const io::ResultFile file = io::read_result_json(result_path);
-  EXPECT_EQ(file.result.status, core::Status::kInterrupted);
-  ASSERT_TRUE(std::isfinite(file.result.objective));
-  EXPECT_GE(file.result.iterations, 1);
-  EXPECT_LT(file.result.iterations, 100000);
-  // The objective written is the true objective of the controls written.
-  const ocp::Problem problem = io::to_problem(io::read_linear_problem(problem_path));
-  const double recomputed = problem.objective(file.result.u);
-  EXPECT_LE(std::abs(recomputed - file.result.objective), 1e-9 * std::max(1.0, std::abs(recomputed)));
-  EXPECT_LE(file.result.objective, file.result.initial_objective);
+  expect_interrupted_result(io::read_result_json(result_path),
+                            io::to_problem(io::read_linear_problem(problem_path)), 100000);
 }
 
 TEST(Sigint, SecondInterruptExitsAtOnce) {
@@ -216,9 +223,8 @@ TEST(Sigint, RunWritesTheRunningSolversBestResultAndStartsNoMoreTasks) {
   EXPECT_EQ(code, 130) << log << rest;
   EXPECT_NE(rest.find("interrupted"), std::string::npos) << rest;
 
-  // The task that ran before is complete; the running one interrupted; the later ones absent.
-  EXPECT_EQ(io::read_result_json(dir + "/diffdrive/tron.json").result.status,
-            core::Status::kInterrupted);
+  // The task that ran before is complete; the running one interrupted (below); the later ones
+  // absent.
   EXPECT_TRUE(exists(dir + "/lasso/tron.json"));
   EXPECT_FALSE(exists(dir + "/needle/tron.json"));
   EXPECT_FALSE(exists(dir + "/satellite/tron.json"));
@@ -229,18 +235,9 @@ TEST(Sigint, RunWritesTheRunningSolversBestResultAndStartsNoMoreTasks) {
   EXPECT_NE(summary.find("interrupted"), std::string::npos) << summary;
   EXPECT_EQ(summary.find("needle"), std::string::npos) << summary;
 
-  // The best iterate so far: finite, at least one iteration, not the whole budget, and its
-  // objective the true objective of the controls written.
-  const io::ResultFile file = io::read_result_json(dir + "/diffdrive/tron.json");
   const experiments::DiffDriveTask task;
-  ASSERT_TRUE(std::isfinite(file.result.objective));
-  EXPECT_GE(file.result.iterations, 1);
-  EXPECT_LT(file.result.iterations, task.iterations);
-  const ocp::Problem problem = task.problem();
-  const double recomputed = problem.objective(file.result.u);
-  EXPECT_LE(std::abs(recomputed - file.result.objective),
-            1e-9 * std::max(1.0, std::abs(recomputed)));
-  EXPECT_LE(file.result.objective, file.result.initial_objective);
+  expect_interrupted_result(io::read_result_json(dir + "/diffdrive/tron.json"), task.problem(),
+                            task.iterations);
 }
 
 }  // namespace

@@ -204,57 +204,21 @@ TEST(TronStress, EveryWeightZero) {
 // max(w u, w u, -w u, -w u) + max(1.5, 1.5, 1.5) = w|u| + 1.5, starting exactly on the tie.
 TEST(TronStress, ExactlyTiedPieces) {
   const double w = 0.5;
-  ocp::Cost stage;
-  stage.set_smooth(std::make_unique<ocp::QuadraticCost>(scalar(1.0), scalar(1.0)));
-  Eigen::MatrixXd au(1, 4);
-  au << w, w, -w, -w;
-  stage.add_max_term(std::make_unique<ocp::AffineMaxTerm>(Eigen::MatrixXd(0, 4), au, Eigen::VectorXd::Zero(4)));
-  stage.add_max_term(std::make_unique<ocp::AffineMaxTerm>(Eigen::MatrixXd(0, 3), Eigen::MatrixXd(0, 3),
-                                                          Eigen::VectorXd::Constant(3, 1.5)));
-  ocp::Cost terminal;
-  terminal.set_smooth(std::make_unique<ocp::QuadraticCost>(scalar(1.0)));
-  const ocp::Problem problem(1, Eigen::VectorXd::Constant(1, 2.0),
-                             std::make_unique<ocp::LinearDynamics>(scalar(1.0), scalar(1.0)),
-                             std::move(stage), std::move(terminal));
+  const ocp::Problem problem = tied_pieces_problem(w);
   TronIlqr solver(problem);
   const TrajectoryResult r = solver.solve(Eigen::MatrixXd::Zero(1, 1));
   expect_consistent(problem, r);
   EXPECT_NE(r.status, Status::kNumericalError) << r.message;
-  const double J = one_step_l1_optimum(2.0, 1.0, 1.0, 1.0, 1.0, w, 1.0).second + 1.5;
-  EXPECT_LE(relative_gap(r.objective, J), 1e-6);
+  EXPECT_LE(relative_gap(r.objective, tied_pieces_optimum(w)), 1e-6);
 }
 
 // ---- dynamics that blow up ---------------------------------------------------------------------
 
-struct Squaring {
-  template <class S>
-  void operator()(const Eigen::Matrix<S, 1, 1>& x, const Eigen::Matrix<S, 1, 1>& u,
-                  Eigen::Matrix<S, 1, 1>& next) const {
-    next[0] = x[0] * x[0] + u[0];
-  }
-};
-
-ocp::Problem squaring_problem(double x0, int T, double target) {
-  ocp::Cost stage;
-  stage.set_smooth(std::make_unique<ocp::QuadraticCost>(scalar(0.0), scalar(1e-3)));
-  stage.add_max_term(ocp::abs_control(0, 1e-3));
-  ocp::Cost terminal;
-  auto final_cost = std::make_unique<ocp::QuadraticCost>(scalar(1.0));
-  final_cost->set_state_reference(Eigen::VectorXd::Constant(1, target));
-  terminal.set_smooth(std::move(final_cost));
-  return ocp::Problem(T, Eigen::VectorXd::Constant(1, x0),
-                      std::make_unique<ocp::AutoDiffDynamics<Squaring, 1, 1>>(),
-                      std::move(stage), std::move(terminal));
-}
-
+// The initial guess itself overflows (stress_support.hpp).
 TEST(TronStress, InitialRolloutOverflowIsNumericalError) {
   const ocp::Problem problem = squaring_problem(2.0, 20, 0.0);
   TronIlqr solver(problem);
-  const TrajectoryResult r = solver.solve(Eigen::MatrixXd::Zero(1, 20));
-  EXPECT_EQ(r.status, Status::kNumericalError) << r.message;
-  EXPECT_FALSE(std::isnan(r.objective));
-  EXPECT_EQ(r.objective, std::numeric_limits<double>::infinity());
-  EXPECT_FALSE(r.message.empty());
+  expect_overflow_reported(solver.solve(Eigen::MatrixXd::Zero(1, 20)));
 }
 
 TEST(TronStress, OverflowingStepsAreRejected) {
@@ -275,8 +239,7 @@ TEST(TronStress, IterationLimitStopsWithPartialResult) {
   options.max_iterations = 2;
   TronIlqr solver(problem, options);
   const TrajectoryResult r = solver.solve(Eigen::MatrixXd::Zero(1, 50));
-  expect_consistent(problem, r);
-  EXPECT_EQ(r.status, Status::kMaxIterations) << r.message;
+  expect_partial_result(problem, r, Status::kMaxIterations);
   EXPECT_EQ(r.iterations, 2);
 }
 
@@ -285,23 +248,17 @@ TEST(TronStress, TimeLimitStopsWithPartialResult) {
   TronIlqrOptions options;
   options.time_limit_s = 1e-9;
   TronIlqr solver(problem, options);
-  const TrajectoryResult r = solver.solve(Eigen::MatrixXd::Zero(1, 10000));
-  expect_consistent(problem, r);
-  EXPECT_EQ(r.status, Status::kTimeLimit) << r.message;
+  expect_partial_result(problem, solver.solve(Eigen::MatrixXd::Zero(1, 10000)), Status::kTimeLimit);
 }
 
 TEST(TronStress, CallbackStopsWithPartialResult) {
   const ocp::Problem problem = scalar_problem(50, 2.0, 0.99, 0.5, 1.0, 0.1, 0.3, 10.0);
   TronIlqrOptions options;
   int calls = 0;
-  options.callback = [&calls](const core::IterationRecord& record) {
-    ++calls;
-    return record.iteration < 3;
-  };
+  options.callback = stop_after(3, &calls);
   TronIlqr solver(problem, options);
   const TrajectoryResult r = solver.solve(Eigen::MatrixXd::Zero(1, 50));
-  expect_consistent(problem, r);
-  EXPECT_EQ(r.status, Status::kUserStop) << r.message;
+  expect_partial_result(problem, r, Status::kUserStop);
   EXPECT_EQ(calls, 4);  // rows 0 .. 3
 }
 
