@@ -10,51 +10,31 @@
 #include <stdexcept>
 #include <utility>
 
-#include "tron/core/iteration_log.hpp"
+#include "baseline_run.hpp"
+#include "option_rules.hpp"
 
 namespace tron::solvers {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-void rule(std::string& out, const char* field, double value, const char* text) {
-  char line[200];
-  std::snprintf(line, sizeof(line), "NonsmoothNewtonOptions::%s = %g: %s\n", field, value, text);
-  out += line;
-}
-
-}  // namespace
 
 std::string NonsmoothNewtonOptions::validate() const {
-  std::string out;
-  if (max_iterations < 1) rule(out, "max_iterations", max_iterations, "must be >= 1");
-  if (!(armijo > 0.0 && armijo < 1.0)) rule(out, "armijo", armijo, "must lie in (0, 1)");
-  if (!(backtrack > 0.0 && backtrack < 1.0)) {
-    rule(out, "backtrack", backtrack, "must lie in (0, 1)");
-  }
-  if (max_line_search_steps < 1) {
-    rule(out, "max_line_search_steps", max_line_search_steps, "must be >= 1");
-  }
-  if (!(gradient_tolerance >= 0.0)) {
-    rule(out, "gradient_tolerance", gradient_tolerance, "must be >= 0");
-  }
-  if (!(regularization_initial > 0.0) || !std::isfinite(regularization_initial)) {
-    rule(out, "regularization_initial", regularization_initial, "must be finite and > 0");
-  }
-  if (!(regularization_increase > 1.0) || !std::isfinite(regularization_increase)) {
-    rule(out, "regularization_increase", regularization_increase, "must be finite and > 1");
-  }
-  if (!(time_limit_s > 0.0)) rule(out, "time_limit_s", time_limit_s, "must be > 0");
-  if (!out.empty()) out.pop_back();
-  return out;
+  detail::OptionRules rules("NonsmoothNewtonOptions::");
+  rules.require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
+  rules.require(detail::in_open_unit(armijo), "armijo", armijo, "must lie in (0, 1)");
+  rules.require(detail::in_open_unit(backtrack), "backtrack", backtrack, "must lie in (0, 1)");
+  rules.require(max_line_search_steps >= 1, "max_line_search_steps", max_line_search_steps,
+                "must be >= 1");
+  rules.require(gradient_tolerance >= 0.0, "gradient_tolerance", gradient_tolerance,
+                "must be >= 0");
+  rules.require(regularization_initial > 0.0 && std::isfinite(regularization_initial),
+                "regularization_initial", regularization_initial, "must be finite and > 0");
+  rules.require(regularization_increase > 1.0 && std::isfinite(regularization_increase),
+                "regularization_increase", regularization_increase, "must be finite and > 1");
+  rules.require(time_limit_s > 0.0, "time_limit_s", time_limit_s, "must be > 0");
+  return rules.lines();
 }
 
 NonsmoothNewton::NonsmoothNewton(const core::StructuredObjective& objective, Options options)
     : objective_(&objective), options_(std::move(options)) {
-  const auto start = Clock::now();
+  const auto start = detail::BaselineRun::Clock::now();
   const std::string problems = options_.validate();
   if (!problems.empty()) throw std::invalid_argument(problems);
   const int n = objective.dimension();
@@ -68,36 +48,29 @@ NonsmoothNewton::NonsmoothNewton(const core::StructuredObjective& objective, Opt
   hessian_scratch_.resize(n, n);
   // Factorise once here: sizes the storage and sets its status (see core/newton.cpp).
   llt_.compute(Eigen::MatrixXd::Identity(n, n));
-  setup_time_s_ = seconds_since(start);
+  setup_time_s_ = detail::seconds_since(start);
 }
 
 core::SolveResult NonsmoothNewton::solve(const Eigen::Ref<const Eigen::VectorXd>& y0) {
   const core::StructuredObjective& F = *objective_;
   F.check_point(y0, "NonsmoothNewton::solve: y0");
-  const auto start = Clock::now();
   const Options& o = options_;
-  core::IterationLog log(o.log);
-  core::SolveResult result;
-  result.solver = "newton";
-  result.setup_time_s = setup_time_s_;
-  result.history.reserve(static_cast<std::size_t>(o.max_iterations) + 1);
+  detail::BaselineRun run("newton", o, setup_time_s_);
+  core::SolveResult& result = run.result;
 
   y_ = y0;
   double value =
       F.evaluate_active(y_, &gradient_, &hessian_, gradient_scratch_, hessian_scratch_);
-  result.initial_objective = value;
   core::IterationRecord record;
   record.objective = value;
   record.stationarity = gradient_.lpNorm<Eigen::Infinity>();
-  record.time_s = seconds_since(start);
-  result.history.push_back(record);
-  log.row(record);
+  run.initial_row(record);
 
   core::Status status = core::Status::kMaxIterations;
   if (!std::isfinite(value) || !std::isfinite(record.stationarity)) {
     status = core::Status::kNumericalError;
-  } else if (o.callback && !o.callback(record)) {
-    status = core::Status::kUserStop;
+  } else if (const auto first_stop = run.stop(record)) {
+    status = *first_stop;
   } else {
     for (int k = 1; k <= o.max_iterations; ++k) {
       if (record.stationarity <= o.gradient_tolerance) {
@@ -145,25 +118,15 @@ core::SolveResult NonsmoothNewton::solve(const Eigen::Ref<const Eigen::VectorXd>
       record.step_norm = t * direction_.lpNorm<Eigen::Infinity>();
       y_ = trial_;
       value = F.evaluate_active(y_, &gradient_, &hessian_, gradient_scratch_, hessian_scratch_);
-      result.iterations = k;
-      result.inner_iterations = k;
-      record.iteration = k;
       record.objective = value;
       record.stationarity = gradient_.lpNorm<Eigen::Infinity>();
-      record.inner_iterations = 1;
-      record.time_s = seconds_since(start);
-      result.history.push_back(record);
-      log.row(record);
+      run.iteration_row(k, record);
       if (!std::isfinite(record.stationarity) || !hessian_.allFinite()) {
         status = core::Status::kNumericalError;
         break;
       }
-      if (o.callback && !o.callback(record)) {
-        status = core::Status::kUserStop;
-        break;
-      }
-      if (record.time_s >= o.time_limit_s) {
-        status = core::Status::kTimeLimit;
+      if (const auto stop = run.stop(record)) {
+        status = *stop;
         break;
       }
     }
@@ -172,11 +135,10 @@ core::SolveResult NonsmoothNewton::solve(const Eigen::Ref<const Eigen::VectorXd>
     }
   }
 
-  result.status = status;
+  run.finish(status);
   result.y = y_;
   result.objective = value;
   result.stationarity = record.stationarity;
-  result.time_s = seconds_since(start);
   char text[200];
   switch (status) {
     case core::Status::kLineSearchFailed:
@@ -195,7 +157,7 @@ core::SolveResult NonsmoothNewton::solve(const Eigen::Ref<const Eigen::VectorXd>
       break;
   }
   result.message = text;
-  return result;
+  return std::move(result);
 }
 
 }  // namespace tron::solvers
