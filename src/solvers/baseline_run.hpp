@@ -8,17 +8,36 @@
 #include <chrono>
 #include <cstddef>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 #include "tron/core/iteration_log.hpp"
 #include "tron/core/iteration_record.hpp"
 #include "tron/core/solve_result.hpp"
 #include "tron/core/status.hpp"
+#include "option_rules.hpp"
 
 namespace tron::solvers::detail {
 
 /// Seconds since `start` on the steady clock.
 inline double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// The rules on the budget every baseline's options share: max_iterations >= 1 and
+/// time_limit_s > 0.
+template <typename Options>
+void require_budget(OptionRules& rules, const Options& options) {
+  rules.require(options.max_iterations >= 1, "max_iterations", options.max_iterations,
+                "must be >= 1");
+  rules.require(options.time_limit_s > 0.0, "time_limit_s", options.time_limit_s, "must be > 0");
+}
+
+/// Throws std::invalid_argument with the lines of options.validate(), if any.
+template <typename Options>
+void throw_if_invalid(const Options& options) {
+  const std::string problems = options.validate();
+  if (!problems.empty()) throw std::invalid_argument(problems);
 }
 
 class BaselineRun {

@@ -11,13 +11,12 @@
 #include <utility>
 
 #include "baseline_run.hpp"
-#include "option_rules.hpp"
 
 namespace tron::solvers {
 
 std::string NonsmoothNewtonOptions::validate() const {
   detail::OptionRules rules("NonsmoothNewtonOptions::");
-  rules.require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
+  detail::require_budget(rules, *this);
   rules.require(detail::in_open_unit(armijo), "armijo", armijo, "must lie in (0, 1)");
   rules.require(detail::in_open_unit(backtrack), "backtrack", backtrack, "must lie in (0, 1)");
   rules.require(max_line_search_steps >= 1, "max_line_search_steps", max_line_search_steps,
@@ -28,15 +27,13 @@ std::string NonsmoothNewtonOptions::validate() const {
                 "regularization_initial", regularization_initial, "must be finite and > 0");
   rules.require(regularization_increase > 1.0 && std::isfinite(regularization_increase),
                 "regularization_increase", regularization_increase, "must be finite and > 1");
-  rules.require(time_limit_s > 0.0, "time_limit_s", time_limit_s, "must be > 0");
   return rules.lines();
 }
 
 NonsmoothNewton::NonsmoothNewton(const core::StructuredObjective& objective, Options options)
     : objective_(&objective), options_(std::move(options)) {
   const auto start = detail::BaselineRun::Clock::now();
-  const std::string problems = options_.validate();
-  if (!problems.empty()) throw std::invalid_argument(problems);
+  detail::throw_if_invalid(options_);
   const int n = objective.dimension();
   y_.resize(n);
   gradient_.resize(n);

@@ -10,24 +10,21 @@
 #include <utility>
 
 #include "baseline_run.hpp"
-#include "option_rules.hpp"
 
 namespace tron::solvers {
 
 std::string SubgradientOptions::validate() const {
   detail::OptionRules rules("SubgradientOptions::");
-  rules.require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
+  detail::require_budget(rules, *this);
   rules.require(step_initial > 0.0 && std::isfinite(step_initial), "step_initial", step_initial,
                 "must be finite and > 0");
-  rules.require(time_limit_s > 0.0, "time_limit_s", time_limit_s, "must be > 0");
   return rules.lines();
 }
 
 Subgradient::Subgradient(const core::StructuredObjective& objective, Options options)
     : objective_(&objective), options_(std::move(options)) {
   const auto start = detail::BaselineRun::Clock::now();
-  const std::string problems = options_.validate();
-  if (!problems.empty()) throw std::invalid_argument(problems);
+  detail::throw_if_invalid(options_);
   const int n = objective.dimension();
   y_.resize(n);
   best_.resize(n);
