@@ -13,14 +13,17 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "commands.hpp"
 #include "interrupt.hpp"
 #include "tron/io/linear_problem.hpp"
 #include "tron/io/result_json.hpp"
+#include "tron/ocp/constraints.hpp"
 #include "tron/ocp/problem.hpp"
 #include "tron/solvers/admm.hpp"
+#include "tron/solvers/augmented_lagrangian.hpp"
 #include "tron/solvers/ilqr.hpp"
 #include "tron/solvers/trajectory_result.hpp"
 #include "tron/solvers/tron_ilqr.hpp"
@@ -29,6 +32,9 @@ namespace tron::apps {
 namespace {
 
 constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+/// Exit code of a solve that ran but found the constraints impossible to meet (status
+/// infeasible; the least violating result is still reported and written).
+constexpr int kInfeasibleExitCode = 3;
 
 /// What the user asked for; NaN / 0 mark options left at the solver's default.
 struct SolveSettings {
@@ -42,6 +48,7 @@ struct SolveSettings {
   double eta_min = kUnset;
   double time_limit_s = kUnset;
   double rho = kUnset;
+  double violation_tolerance = kUnset;
   int verbosity = 1;
   bool quiet = false;
 };
@@ -147,6 +154,74 @@ solvers::TrajectoryResult run_admm(const ocp::Problem& problem,
   return solver->solve(u0);
 }
 
+/// `{"multipliers": {"stage": [t][i][r], "terminal": [i][r]}}`: the final multiplier of row r of
+/// constraint i (lambda >= 0 for inequalities), in the order of io::to_constraints; stage
+/// entries at steps where a constraint does not apply are 0.
+std::string multipliers_to_json(const ocp::Constraints& constraints,
+                                const ocp::ConstraintValues& multipliers) {
+  const int T = multipliers.horizon();
+  auto rows = [](const Eigen::Ref<const Eigen::VectorXd>& v) {
+    nlohmann::json out = nlohmann::json::array();
+    for (Eigen::Index r = 0; r < v.size(); ++r) out.push_back(v[r]);
+    return out;
+  };
+  nlohmann::json stage = nlohmann::json::array();
+  for (int t = 0; t < T; ++t) {
+    nlohmann::json step = nlohmann::json::array();
+    for (int i = 0; i < constraints.num_stage(); ++i) step.push_back(rows(multipliers.at(t, i)));
+    stage.push_back(std::move(step));
+  }
+  nlohmann::json terminal = nlohmann::json::array();
+  for (int i = 0; i < constraints.num_terminal(); ++i) terminal.push_back(rows(multipliers.at(T, i)));
+  nlohmann::json doc;
+  doc["multipliers"] = {{"stage", std::move(stage)}, {"terminal", std::move(terminal)}};
+  return doc.dump();
+}
+
+/// Problems with state bounds or linear path constraints: the augmented Lagrangian with the
+/// chosen solver inside (tron: TRON's smoothing and dual update merged into its outer loop).
+solvers::TrajectoryResult run_constrained(const ocp::Problem& problem,
+                                          const ocp::Constraints& constraints,
+                                          const SolveSettings& s,
+                                          std::ostream* log,
+                                          const std::function<void()>& ready,
+                                          std::string* multipliers_json) {
+  solvers::AugmentedLagrangianOptions options;
+  if (s.solver == "ilqr") {
+    options.method = solvers::AugmentedLagrangianInner::kIlqr;
+    reject_tron_only_options(s, "ilqr");
+  } else if (s.solver == "admm") {
+    options.method = solvers::AugmentedLagrangianInner::kAdmm;
+    reject_tron_only_options(s, "admm");
+    if (!std::isnan(s.rho)) options.admm.rho = s.rho;
+  }
+  if (s.max_iterations > 0) options.max_iterations = s.max_iterations;
+  if (!std::isnan(s.tolerance)) options.stationarity_tolerance = s.tolerance;
+  if (!std::isnan(s.violation_tolerance)) options.constraint_tolerance = s.violation_tolerance;
+  if (!std::isnan(s.eta)) {
+    options.eta_initial = s.eta;
+    if (std::isnan(s.eta_min)) options.eta_min = std::min(options.eta_min, s.eta);
+  }
+  if (!std::isnan(s.eta_decrease)) options.eta_decrease = s.eta_decrease;
+  if (!std::isnan(s.eta_min)) options.eta_min = s.eta_min;
+  if (!std::isnan(s.time_limit_s)) options.time_limit_s = s.time_limit_s;
+  options.log = log;
+  options.verbosity = s.verbosity;
+  options.callback = stop_on_interrupt();
+  std::unique_ptr<solvers::AugmentedLagrangian> solver;
+  try {
+    solver = std::make_unique<solvers::AugmentedLagrangian>(problem, constraints, options);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(s.problem_path + ": --solver " + s.solver + ": " + e.what());
+  }
+  ready();
+  const ocp::ControlTrajectory u0 =
+      ocp::ControlTrajectory::Zero(problem.control_dim(), problem.horizon());
+  solvers::TrajectoryResult result = solver->solve(u0);
+  *multipliers_json = multipliers_to_json(constraints, solver->multipliers());
+  return result;
+}
+
 constexpr SolverEntry kSolvers[] = {
     {"tron", nullptr, &run_tron},
     {"ilqr", nullptr, &run_ilqr},
@@ -177,14 +252,26 @@ std::string format(const char* pattern, double value) {
   return text;
 }
 
-void print_header(const ocp::Problem& problem, const std::string& path, const char* solver) {
+void print_header(const ocp::Problem& problem,
+                  const std::string& path,
+                  const char* solver,
+                  const io::LinearConstraintsSpec& constraints,
+                  bool augmented_lagrangian) {
   const ocp::Cost& stage = problem.stage_cost();
   const ocp::Cost& terminal = problem.terminal_cost();
-  std::printf("tron solve %s: T = %d, n = %d, m = %d, %d stage and %d terminal max-terms%s; "
-              "solver %s\n",
+  std::string what;
+  if (constraints.u_min.size() + constraints.u_max.size() > 0) what += ", u bounds";
+  if (constraints.x_min.size() + constraints.x_max.size() > 0) what += ", x bounds";
+  if (!constraints.linear.empty()) {
+    what += ", " + std::to_string(constraints.linear.size()) + " linear constraint" +
+            (constraints.linear.size() == 1 ? "" : "s");
+  }
+  std::printf("tron solve %s: T = %d, n = %d, m = %d, %d stage and %d terminal max-terms%s%s; "
+              "solver %s%s\n",
               path.c_str(), problem.horizon(), problem.state_dim(), problem.control_dim(),
-              stage.num_max_terms(), terminal.num_max_terms(),
-              problem.is_convex_linear() ? " (convex)" : "", solver);
+              stage.num_max_terms(), terminal.num_max_terms(), what.c_str(),
+              problem.is_convex_linear() ? " (convex)" : "", solver,
+              augmented_lagrangian ? " (augmented Lagrangian)" : "");
   std::fflush(stdout);
 }
 
@@ -195,6 +282,9 @@ void print_report(const solvers::TrajectoryResult& r) {
   if (std::isfinite(r.lower_bound)) {
     std::cout << "lower bound " << format("%.10e", r.lower_bound) << " (certified relative gap "
               << format("%.2e", r.gap) << ")\n";
+  }
+  if (std::isfinite(r.max_violation) || r.status == core::Status::kInfeasible) {
+    std::cout << "violation   " << format("%.3e", r.max_violation) << " (max over constraints)\n";
   }
   std::cout << "iterations  " << r.iterations << " outer, " << r.inner_iterations << " inner\n"
             << "time        " << format("%.3e", r.time_s) << " s (setup "
@@ -212,14 +302,28 @@ void run_solve(const SolveSettings& s) {
   // Bad files throw std::invalid_argument naming the path and the field: exit code 2.
   const io::LinearProblemSpec spec = io::read_linear_problem(s.problem_path);
   const ocp::Problem problem = io::to_problem(spec);
+  // State bounds and linear constraints need the augmented Lagrangian; control bounds alone
+  // are kept by the solvers' backward pass.
+  const bool augmented_lagrangian = !spec.constraints.empty();
+  const ocp::Constraints constraints =
+      augmented_lagrangian ? io::to_constraints(spec, true) : ocp::Constraints();
+  if (!augmented_lagrangian && !std::isnan(s.violation_tolerance)) {
+    throw UsageError("--violation-tolerance applies to problems with \"constraints\" only");
+  }
 
   std::ostream* log = s.quiet || s.verbosity == 0 ? nullptr : &std::cout;
   // Ctrl-C stops the solver at the end of its iteration; the best result is still reported
   // and written (status interrupted), then the command exits with 130 (apps/interrupt.hpp).
   InterruptScope interrupt_scope;
-  solvers::TrajectoryResult result = entry.run(problem, s, log, [&] {
-    if (!s.quiet) print_header(problem, s.problem_path, entry.name);
-  });
+  const auto ready = [&] {
+    if (!s.quiet) {
+      print_header(problem, s.problem_path, entry.name, spec.constraints, augmented_lagrangian);
+    }
+  };
+  std::string multipliers_json;
+  solvers::TrajectoryResult result =
+      augmented_lagrangian ? run_constrained(problem, constraints, s, log, ready, &multipliers_json)
+                           : entry.run(problem, s, log, ready);
   result.status = interrupted_status(result.status);
   if (result.status == core::Status::kInterrupted) result.message = "interrupted (SIGINT); " + result.message;
   std::cout.flush();
@@ -228,12 +332,19 @@ void run_solve(const SolveSettings& s) {
   if (!s.out_path.empty()) {
     io::ResultJsonExtras extras;
     extras.strings.emplace_back("problem", s.problem_path);
+    extras.json_object = multipliers_json;
     io::write_result_json(s.out_path, result, extras);
     if (!s.quiet) std::cout << "wrote       " << s.out_path << "\n";
   }
   if (result.status == core::Status::kInterrupted) {
     std::cout.flush();
     std::exit(kInterruptedExitCode);
+  }
+  if (result.status == core::Status::kInfeasible) {
+    std::cout.flush();
+    std::cerr << "tron: " << s.problem_path << ": the constraints cannot be met (status infeasible, "
+              << "max violation " << format("%.3e", result.max_violation) << ")\n";
+    std::exit(kInfeasibleExitCode);
   }
 }
 
@@ -273,6 +384,11 @@ void register_solve_command(CLI::App& app) {
   solve->add_option("--rho", settings->rho, "admm: penalty rho of the augmented term (> 0)")
       ->check(CLI::PositiveNumber)
       ->type_name("RHO");
+  solve->add_option("--violation-tolerance", settings->violation_tolerance,
+                    "Problems with constraints: stop only when the max violation is below V "
+                    "(default 1e-8)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("V");
   solve->add_option("--time-limit", settings->time_limit_s, "Wall-time budget of the solve, seconds")
       ->check(CLI::PositiveNumber)
       ->type_name("S");

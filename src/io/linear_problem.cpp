@@ -142,7 +142,108 @@ std::string check_max_terms(const std::vector<AffineMaxTermSpec>& terms,
   return {};
 }
 
+std::string check_bounds(const Eigen::VectorXd& lo,
+                         const Eigen::VectorXd& hi,
+                         const std::string& lo_path,
+                         const std::string& hi_path,
+                         int size) {
+  for (const auto& [v, path] : {std::pair{&lo, &lo_path}, std::pair{&hi, &hi_path}}) {
+    if (v->size() == 0) continue;
+    if (v->size() != size) {
+      return *path + ": expected " + count(size, "number", "numbers") + ", got " +
+             std::to_string(v->size());
+    }
+    for (Eigen::Index i = 0; i < v->size(); ++i) {
+      if (std::isnan((*v)(i))) return join(*path, static_cast<std::size_t>(i)) + ": NaN bound";
+    }
+  }
+  if (lo.size() == 0 || hi.size() == 0) return {};
+  for (Eigen::Index i = 0; i < lo.size(); ++i) {
+    if (lo(i) > hi(i)) {
+      return join(lo_path, static_cast<std::size_t>(i)) + ": " + format_number(lo(i)) + " > " +
+             join(hi_path, static_cast<std::size_t>(i)) + " = " + format_number(hi(i)) +
+             " (no value satisfies both bounds)";
+    }
+  }
+  return {};
+}
+
+std::string check_constraints(const LinearConstraintsSpec& c, int n, int m) {
+  if (std::string e = check_bounds(c.u_min, c.u_max, "constraints.u_min", "constraints.u_max", m);
+      !e.empty()) {
+    return e;
+  }
+  if (std::string e = check_bounds(c.x_min, c.x_max, "constraints.x_min", "constraints.x_max", n);
+      !e.empty()) {
+    return e;
+  }
+  for (std::size_t k = 0; k < c.linear.size(); ++k) {
+    const std::string path = join("constraints.linear", k);
+    const LinearConstraintRow& row = c.linear[k];
+    if (std::string e = check_optional_vector(row.cx, join(path, "cx"), n); !e.empty()) return e;
+    if (std::string e = check_optional_vector(row.cu, join(path, "cu"), m); !e.empty()) return e;
+    if (!std::isfinite(row.d)) return join(path, "d") + ": not a finite number";
+    const bool zero = (row.cx.size() == 0 || row.cx.isZero(0.0)) &&
+                      (row.cu.size() == 0 || row.cu.isZero(0.0));
+    if (zero && row.d < 0.0) {
+      return path + ": cx and cu are zero and d = " + format_number(row.d) +
+             " < 0: no trajectory satisfies 0 <= d";
+    }
+  }
+  return {};
+}
+
 // ---- the parser ------------------------------------------------------------------------------
+
+// An array of `size` numbers or nulls; null is -inf (lower bounds) or +inf (upper bounds).
+Eigen::VectorXd read_bounds(const Json& value, const std::string& path, int size, double missing) {
+  if (!value.is_array()) {
+    detail::fail(path, "expected an array of numbers (or null for no bound), got " +
+                           detail::type_word(value));
+  }
+  if (static_cast<int>(value.size()) != size) {
+    detail::fail(path, "expected " + count(size, "number", "numbers") + ", got " +
+                           std::to_string(value.size()));
+  }
+  Eigen::VectorXd v(size);
+  for (int i = 0; i < size; ++i) {
+    const Json& entry = value[static_cast<std::size_t>(i)];
+    v(i) = entry.is_null() ? missing : detail::read_number(entry, join(path, static_cast<std::size_t>(i)));
+  }
+  return v;
+}
+
+LinearConstraintsSpec read_constraints(const Json& value, int n, int m) {
+  detail::expect_object(value, "constraints");
+  detail::check_fields(value, "constraints", {"u_min", "u_max", "x_min", "x_max", "linear"});
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  LinearConstraintsSpec c;
+  if (value.contains("u_min")) c.u_min = read_bounds(value["u_min"], "constraints.u_min", m, -kInf);
+  if (value.contains("u_max")) c.u_max = read_bounds(value["u_max"], "constraints.u_max", m, kInf);
+  if (value.contains("x_min")) c.x_min = read_bounds(value["x_min"], "constraints.x_min", n, -kInf);
+  if (value.contains("x_max")) c.x_max = read_bounds(value["x_max"], "constraints.x_max", n, kInf);
+  if (value.contains("linear")) {
+    const Json& rows = value["linear"];
+    if (!rows.is_array()) {
+      detail::fail("constraints.linear",
+                   "expected an array of {cx, cu, d} objects, got " + detail::type_word(rows));
+    }
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const std::string path = join("constraints.linear", k);
+      const Json& row = rows[k];
+      detail::expect_object(row, path);
+      detail::check_fields(row, path, {"cx", "cu", "d"});
+      LinearConstraintRow r;
+      if (row.contains("cx")) r.cx = detail::read_vector(row["cx"], join(path, "cx"), n);
+      if (row.contains("cu")) r.cu = detail::read_vector(row["cu"], join(path, "cu"), m);
+      if (!row.contains("d")) detail::fail(join(path, "d"), "missing required field");
+      r.d = detail::read_number(row["d"], join(path, "d"));
+      c.linear.push_back(std::move(r));
+    }
+  }
+  return c;
+}
+
 
 std::vector<AffineMaxTermSpec> read_max_terms(const Json& value,
                                               const std::string& path,
@@ -218,7 +319,8 @@ LinearProblemSpec spec_from_json(const Json& doc) {
   if (!doc.is_object()) {
     detail::fail("(document)", "expected a JSON object, got " + detail::type_word(doc));
   }
-  detail::check_fields(doc, "", {"format", "horizon", "x0", "A", "B", "c", "stage", "terminal"});
+  detail::check_fields(doc, "",
+                       {"format", "horizon", "x0", "A", "B", "c", "stage", "terminal", "constraints"});
   if (doc.contains("format")) {
     const Json& format = doc["format"];
     if (!format.is_string() || format.get<std::string>() != kLinearFormat) {
@@ -269,6 +371,7 @@ LinearProblemSpec spec_from_json(const Json& doc) {
       s.max_terms = read_max_terms(terminal["max_terms"], "terminal.max_terms", n, m, true);
     }
   }
+  if (doc.contains("constraints")) spec.constraints = read_constraints(doc["constraints"], n, m);
   if (std::string error = spec.validate(); !error.empty()) throw std::invalid_argument(error);
   return spec;
 }
@@ -323,7 +426,7 @@ std::string LinearProblemSpec::validate() const {
       !e.empty()) {
     return e;
   }
-  return {};
+  return check_constraints(constraints, n, m);
 }
 
 LinearProblemSpec parse_linear_problem(std::string_view json_text) {
@@ -364,6 +467,26 @@ std::string linear_problem_to_json(const LinearProblemSpec& spec) {
   if (f.l1_x.size() != 0) terminal["l1_x"] = detail::to_json(f.l1_x);
   if (!f.max_terms.empty()) terminal["max_terms"] = pieces_to_json(f.max_terms);
   doc["terminal"] = std::move(terminal);
+  const LinearConstraintsSpec& k = spec.constraints;
+  if (!k.empty()) {
+    Json constraints = Json::object();
+    if (k.u_min.size() != 0) constraints["u_min"] = detail::to_json(k.u_min);
+    if (k.u_max.size() != 0) constraints["u_max"] = detail::to_json(k.u_max);
+    if (k.x_min.size() != 0) constraints["x_min"] = detail::to_json(k.x_min);
+    if (k.x_max.size() != 0) constraints["x_max"] = detail::to_json(k.x_max);
+    if (!k.linear.empty()) {
+      Json rows = Json::array();
+      for (const LinearConstraintRow& row : k.linear) {
+        Json r = Json::object();
+        if (row.cx.size() != 0) r["cx"] = detail::to_json(row.cx);
+        if (row.cu.size() != 0) r["cu"] = detail::to_json(row.cu);
+        r["d"] = row.d;
+        rows.push_back(std::move(r));
+      }
+      constraints["linear"] = std::move(rows);
+    }
+    doc["constraints"] = std::move(constraints);
+  }
   return detail::dump_pretty(doc);
 }
 

@@ -2,6 +2,8 @@
 // Copyright (c) 2026 the tron authors
 // to_problem: a linear-format spec as an ocp::Problem (LinearDynamics, QuadraticCost with
 // scale 1, one 2-piece term per nonzero L1 weight, AffineMaxTerm per max_terms entry).
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <utility>
@@ -37,7 +39,56 @@ void add_terms(ocp::Cost& cost, std::vector<std::unique_ptr<ocp::MaxTerm>> terms
   for (auto& term : terms) cost.add_max_term(std::move(term));
 }
 
+Eigen::VectorXd or_constant(const Eigen::VectorXd& v, int size, double value) {
+  return v.size() == 0 ? Eigen::VectorXd::Constant(size, value) : v;
+}
+
+bool any_finite(const Eigen::VectorXd& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (std::isfinite(v(i))) return true;
+  }
+  return false;
+}
+
 }  // namespace
+
+ocp::Constraints to_constraints(const LinearProblemSpec& spec, bool include_control_bounds) {
+  if (std::string error = spec.validate(); !error.empty()) throw std::invalid_argument(error);
+  const int n = spec.state_dim();
+  const int m = spec.control_dim();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const LinearConstraintsSpec& k = spec.constraints;
+  ocp::Constraints out;
+  // Order (the order of the multipliers): control bounds (when included), linear rows (one
+  // constraint of as many rows), state bounds on x_1..x_{T-1}, state bounds on x_T.
+  const Eigen::VectorXd u_min = or_constant(k.u_min, m, -kInf);
+  const Eigen::VectorXd u_max = or_constant(k.u_max, m, kInf);
+  if (include_control_bounds && (any_finite(u_min) || any_finite(u_max))) {
+    out.add_stage(ocp::control_bounds(u_min, u_max));
+  }
+  if (!k.linear.empty()) {
+    const Eigen::Index rows = static_cast<Eigen::Index>(k.linear.size());
+    Eigen::MatrixXd cx = Eigen::MatrixXd::Zero(rows, n);
+    Eigen::MatrixXd cu = Eigen::MatrixXd::Zero(rows, m);
+    Eigen::VectorXd d(rows);
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      const LinearConstraintRow& row = k.linear[static_cast<std::size_t>(r)];
+      if (row.cx.size() != 0) cx.row(r) = row.cx.transpose();
+      if (row.cu.size() != 0) cu.row(r) = row.cu.transpose();
+      d(r) = row.d;
+    }
+    out.add_stage(std::make_unique<ocp::LinearConstraint>(std::move(cx), std::move(cu),
+                                                          std::move(d),
+                                                          ocp::ConstraintKind::kInequality));
+  }
+  const Eigen::VectorXd x_min = or_constant(k.x_min, n, -kInf);
+  const Eigen::VectorXd x_max = or_constant(k.x_max, n, kInf);
+  if (any_finite(x_min) || any_finite(x_max)) {
+    if (spec.horizon > 1) out.add_stage(ocp::state_bounds(x_min, x_max), 1);
+    out.add_terminal(ocp::state_bounds(x_min, x_max));
+  }
+  return out;
+}
 
 ocp::Problem to_problem(const LinearProblemSpec& spec) {
   if (std::string error = spec.validate(); !error.empty()) throw std::invalid_argument(error);

@@ -534,11 +534,13 @@ TrajectoryResult AugmentedLagrangian::solve(const ocp::ControlTrajectory& u0) {
       }
       result.times.dual_update_s += seconds_since(dual_start);
       J = ws.truth.total(x, u);
-      if (tron) {
-        stationarity = std::max({inner_gradient, theta_complementarity, constraint_complementarity});
-      } else {
-        stationarity = std::max(inner_gradient, constraint_complementarity);
-      }
+      // TRON: the non-smooth stationarity of the Lagrangian (the inner gradient is that of the
+      // Lagrangian with the updated multipliers) and both complementarities. iLQR / ADMM: the
+      // inner solver's own test decides, with the constraints' complementarity.
+      const double measure =
+          tron ? std::max({inner_gradient, theta_complementarity, constraint_complementarity})
+               : constraint_complementarity;
+      stationarity = tron ? measure : inner_gradient;
 
       core::IterationRecord r;
       r.iteration = outer;
@@ -572,18 +574,23 @@ TrajectoryResult AugmentedLagrangian::solve(const ocp::ControlTrajectory& u0) {
                       outer);
         break;
       }
-      const bool inner_ok = tron || inner_status == core::Status::kConverged;
+      // iLQR on the active pieces may stop at a kink (no descent step): as converged as it gets.
+      const bool inner_ok = tron || inner_status == core::Status::kConverged ||
+                            (o.method == AugmentedLagrangianInner::kIlqr &&
+                             inner_status == core::Status::kLineSearchFailed);
       if (violation <= o.constraint_tolerance && inner_ok &&
-          stationarity <= o.stationarity_tolerance) {
+          measure <= o.stationarity_tolerance) {
         status = core::Status::kConverged;
         std::snprintf(reason, sizeof(reason),
-                      "max violation %.3e <= %.1e and stationarity %.3e <= %.1e (penalty %.1e)",
-                      violation, o.constraint_tolerance, stationarity, o.stationarity_tolerance,
-                      state.penalty);
+                      "max violation %.3e <= %.1e and %s %.3e <= %.1e (penalty %.1e)",
+                      violation, o.constraint_tolerance,
+                      tron ? "stationarity" : "inner solver converged, complementarity", measure,
+                      o.stationarity_tolerance, state.penalty);
         break;
       }
-      // Infeasibility: at the largest penalty the violation no longer falls.
-      if (state.penalty >= o.penalty_max && violation > o.constraint_tolerance) {
+      // Infeasibility: at the largest penalty the violation no longer falls, and no iterate
+      // ever met the constraints.
+      if (state.penalty >= o.penalty_max && best_violation > o.constraint_tolerance) {
         if (violation < (1.0 - 1e-3) * stall_reference) {
           stall_reference = violation;
           stalled = 0;

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "tron/ocp/constraints.hpp"
 #include "tron/ocp/problem.hpp"
 
 namespace tron::io {
@@ -50,6 +51,33 @@ struct LinearTerminalSpec {
   std::vector<AffineMaxTermSpec> max_terms;  ///< pieces without au
 };
 
+/// One linear path constraint cx'x_t + cu'u_t <= d, t = 0..T-1. Empty vectors mean zeros.
+struct LinearConstraintRow {
+  Eigen::VectorXd cx;  ///< n
+  Eigen::VectorXd cu;  ///< m
+  double d = 0.0;
+};
+
+/// The optional `"constraints"` object: bounds on every control u_0..u_{T-1} and every state
+/// x_1..x_T (entries may be -inf / +inf: `null` in the file, no bound), and linear path
+/// constraints. Empty vectors mean the field is absent (no bound on that side).
+struct LinearConstraintsSpec {
+  Eigen::VectorXd u_min, u_max;  ///< m each
+  Eigen::VectorXd x_min, x_max;  ///< n each
+  std::vector<LinearConstraintRow> linear;
+
+  /// True when the file had no constraints at all.
+  bool empty() const {
+    return u_min.size() == 0 && u_max.size() == 0 && x_min.size() == 0 && x_max.size() == 0 &&
+           linear.empty();
+  }
+  /// True when only u_min / u_max are given (the backward pass handles them: no augmented
+  /// Lagrangian needed).
+  bool only_control_bounds() const {
+    return x_min.size() == 0 && x_max.size() == 0 && linear.empty();
+  }
+};
+
 /// A problem of the linear format as plain data, mirroring the JSON object field by field.
 /// n = x0.size(), m = B.cols().
 struct LinearProblemSpec {
@@ -60,6 +88,7 @@ struct LinearProblemSpec {
   Eigen::VectorXd c;    ///< n, empty = zeros
   LinearStageSpec stage;
   LinearTerminalSpec terminal;
+  LinearConstraintsSpec constraints;
 
   int state_dim() const { return static_cast<int>(x0.size()); }
   int control_dim() const { return static_cast<int>(B.cols()); }
@@ -68,7 +97,9 @@ struct LinearProblemSpec {
   /// path, e.g. `stage.max_terms[1][0].ax: expected 4 numbers, got 3`. The rules: horizon >= 1;
   /// every size as documented; every number finite; L1 weights >= 0; every max-term with >= 2
   /// pieces; Q, R and terminal Q symmetric (to 1e-9 relative) and positive semidefinite (the
-  /// format describes convex problems: every solution found is checkable against the optimum).
+  /// format describes convex problems: every solution found is checkable against the optimum);
+  /// constraint bounds not NaN and lower <= upper entry by entry (`constraints.u_min[1]: 2 >
+  /// constraints.u_max[1] = 1`), linear rows of finite numbers, and no row 0 <= d with d < 0.
   [[nodiscard]] std::string validate() const;
 };
 
@@ -85,6 +116,13 @@ LinearProblemSpec read_linear_problem(const std::string& path);
 /// The JSON text of a spec (present fields only, with `"format"`); parse_linear_problem of it
 /// gives the spec back exactly (numbers are written with 17 significant digits).
 std::string linear_problem_to_json(const LinearProblemSpec& spec);
+
+/// The side constraints of a spec for the augmented Lagrangian solver: x_min <= x_t <= x_max
+/// for t = 1..T (stage constraints from t = 1 and a terminal one) and the linear rows for
+/// t = 0..T-1. The control bounds are not included: to_problem() sets them on the problem
+/// (Problem::set_control_bounds) unless `include_control_bounds`, which adds them here as
+/// ordinary constraints instead. Throws std::invalid_argument when spec.validate() is not empty.
+ocp::Constraints to_constraints(const LinearProblemSpec& spec, bool include_control_bounds = false);
 
 /// Builds the trajectory problem of a spec: LinearDynamics, a QuadraticCost smooth part and
 /// max-terms (one 2-piece term per nonzero L1 weight, one term per max_terms entry). The
