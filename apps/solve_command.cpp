@@ -302,8 +302,8 @@ void run_solve(const SolveSettings& s) {
   // Bad files throw std::invalid_argument naming the path and the field: exit code 2.
   const io::LinearProblemSpec spec = io::read_linear_problem(s.problem_path);
   const ocp::Problem problem = io::to_problem(spec);
-  // State bounds and linear constraints need the augmented Lagrangian; control bounds alone
-  // are kept by the solvers' backward pass.
+  // Every constraint, control bounds included, goes to the augmented Lagrangian (the problem
+  // carries the control bounds too, for solvers that keep them in their backward pass).
   const bool augmented_lagrangian = !spec.constraints.empty();
   const ocp::Constraints constraints =
       augmented_lagrangian ? io::to_constraints(spec, true) : ocp::Constraints();

@@ -118,9 +118,15 @@ ocp::Problem to_problem(const LinearProblemSpec& spec) {
     terminal.add_max_term(affine_term(term, n, 0));
   }
 
-  return ocp::Problem(spec.horizon, spec.x0,
-                      std::make_unique<ocp::LinearDynamics>(spec.A, spec.B, spec.c),
-                      std::move(stage), std::move(terminal));
+  ocp::Problem problem(spec.horizon, spec.x0,
+                       std::make_unique<ocp::LinearDynamics>(spec.A, spec.B, spec.c),
+                       std::move(stage), std::move(terminal));
+  const LinearConstraintsSpec& k = spec.constraints;
+  if (k.u_min.size() != 0 || k.u_max.size() != 0) {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    problem.set_control_bounds(or_constant(k.u_min, m, -kInf), or_constant(k.u_max, m, kInf));
+  }
+  return problem;
 }
 
 }  // namespace tron::io

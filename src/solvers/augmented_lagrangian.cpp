@@ -196,6 +196,10 @@ ocp::Problem augmented_problem(const ocp::Problem& problem, AugmentedState* stat
   ocp::Problem copy(problem.horizon(), problem.x0(), problem.dynamics().clone(),
                     augmented_cost(problem.stage_cost(), state),
                     augmented_cost(problem.terminal_cost(), state));
+  // The inner solvers keep the control bounds in their backward pass.
+  if (problem.has_control_bounds()) {
+    copy.set_control_bounds(problem.control_min(), problem.control_max());
+  }
   return copy;
 }
 

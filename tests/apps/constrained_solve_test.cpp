@@ -77,7 +77,8 @@ struct Rows {
   std::vector<std::vector<Row>> terminal;            // [constraint][row]
 };
 
-Rows constraint_rows(const io::LinearProblemSpec& s, const ref::CondensedProblem& c) {
+Rows constraint_rows(const io::LinearProblemSpec& s, const ref::CondensedProblem& c,
+                     bool with_control_bounds = true) {
   const int n = c.n, m = c.m, T = c.T;
   const Eigen::Index nu = c.M.cols();
   const io::LinearConstraintsSpec& k = s.constraints;
@@ -100,7 +101,7 @@ Rows constraint_rows(const io::LinearProblemSpec& s, const ref::CondensedProblem
   Rows out;
   for (int t = 0; t < T; ++t) {
     std::vector<std::vector<Row>> step;
-    const bool has_u = k.u_min.size() + k.u_max.size() > 0;
+    const bool has_u = with_control_bounds && k.u_min.size() + k.u_max.size() > 0;
     if (has_u) {
       step.push_back(bounds(k.u_min, k.u_max, m, [&](int i) {
         Eigen::VectorXd a = Eigen::VectorXd::Zero(nu);
@@ -277,6 +278,10 @@ TEST_P(ConstrainedSolve, DefaultTronIsFeasibleAndOptimalByWeakDuality) {
   EXPECT_LE((ref::states(c, U) - s.file.result.x).cwiseAbs().maxCoeff(), 1e-9);
   const Rows rows = constraint_rows(spec, c);
   const double violation = max_violation(rows, U);
+  // The control bounds have multipliers when the solver's outer loop holds them, none when
+  // its backward pass keeps them: the bound below minimises over the box in both cases.
+  const bool bound_rows = s.doc["multipliers"]["stage"][0].size() == rows.stage[0].size();
+  const Rows dual_rows = bound_rows ? rows : constraint_rows(spec, c, false);
   EXPECT_LE(violation, 1e-8);
   EXPECT_LE(s.doc["max_violation"].get<double>(), 1e-8);
   EXPECT_NEAR(s.doc["max_violation"].get<double>(), violation, 1e-12);
@@ -285,7 +290,7 @@ TEST_P(ConstrainedSolve, DefaultTronIsFeasibleAndOptimalByWeakDuality) {
   EXPECT_NEAR(s.file.result.objective, J, 1e-10 * scale);
   const Eigen::VectorXd lo = spec.constraints.u_min.replicate(spec.horizon, 1);
   const Eigen::VectorXd hi = spec.constraints.u_max.replicate(spec.horizon, 1);
-  const double lower = lagrangian_bound(c, s.file, s.doc["multipliers"], rows, lo, hi);
+  const double lower = lagrangian_bound(c, s.file, s.doc["multipliers"], dual_rows, lo, hi);
   EXPECT_LE(J - lower, 1e-6 * scale) << "J " << J << " lower bound " << lower;
   EXPECT_GE(J - lower, -1e-7 * scale);
   // The constraints matter: the unconstrained optimum breaks them.

@@ -124,7 +124,8 @@ std::string linear_problem_to_json(const LinearProblemSpec& spec);
 /// ordinary constraints instead. Throws std::invalid_argument when spec.validate() is not empty.
 ocp::Constraints to_constraints(const LinearProblemSpec& spec, bool include_control_bounds = false);
 
-/// Builds the trajectory problem of a spec: LinearDynamics, a QuadraticCost smooth part and
+/// Builds the trajectory problem of a spec (with the control bounds of `constraints`, if any,
+/// set by Problem::set_control_bounds; the other constraints are to_constraints()'s): LinearDynamics, a QuadraticCost smooth part and
 /// max-terms (one 2-piece term per nonzero L1 weight, one term per max_terms entry). The
 /// objective is exactly the formula at the top of this file; the t = 0 stage terms on x are
 /// constants (x_0 is fixed) but count in the objective. Throws std::invalid_argument when
