@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "solvers/test_models.hpp"
@@ -130,6 +131,34 @@ TEST(Allocation, TronSolveWithCertificateAllocatesNothingOnceWarm) {
   const long count = allocations_in([&] { tron.solve(u0, result); });
   EXPECT_EQ(count, 0);
   EXPECT_EQ(result.status, core::Status::kConverged);
+}
+
+}  // namespace
+}  // namespace tron::solvers
+
+namespace tron::solvers {
+namespace {
+
+// Control bounds: box QPs in the backward pass, the projected forward pass and the box
+// certificate allocate nothing either (fixed-size 3x2 and dynamic 5x3 workspaces).
+TEST(Allocation, BoundedTronSolveWithCertificateAllocatesNothingOnceWarm) {
+  for (const auto& size : {std::pair<int, int>{3, 2}, std::pair<int, int>{5, 3}}) {
+    std::mt19937 rng(8);
+    const int n = size.first, m = size.second;
+    const test::ConvexData d = test::random_convex(rng, 15, n, m, 1.0);
+    ocp::Problem problem = test::make_problem(d);
+    problem.set_control_bounds(Eigen::VectorXd::Constant(m, -0.2),
+                               Eigen::VectorXd::Constant(m, 0.2));
+    TronIlqr tron(problem);
+    ASSERT_TRUE(tron.certifies());
+    TrajectoryResult result;
+    const Eigen::MatrixXd u0 = Eigen::MatrixXd::Constant(m, 15, 1.0);  // outside the box
+    tron.solve(u0, result);  // warm-up: sizes the result
+    ASSERT_GT(result.iterations, 1) << result.full_report();
+    const long count = allocations_in([&] { tron.solve(u0, result); });
+    EXPECT_EQ(count, 0);
+    EXPECT_EQ(problem.control_bound_violation(result.u), 0.0);
+  }
 }
 
 }  // namespace
