@@ -7,6 +7,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "experiments/diffdrive_hard.hpp"
 #include "experiments/lasso.hpp"
 #include "experiments/trajectory_runs.hpp"
 
@@ -37,6 +38,8 @@ const std::vector<Experiment>& experiments() {
        {"tron", "tron_paper", "ilqr", "admm"}, &run_needle},
       {"satellite", "satellite rendezvous (Fig. 5): TRON, iLQR, ADMM",
        {"tron", "tron_paper", "ilqr", "admm"}, &run_satellite},
+      {"diffdrive-hard", "diff drive with the obstacles as hard constraints: augmented Lagrangian",
+       {"tron", "ilqr", "tron_penalty"}, &run_diffdrive_hard},
   };
   return table;
 }
