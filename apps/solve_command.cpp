@@ -78,16 +78,10 @@ void reject_tron_only_options(const SolveSettings& s, const char* solver) {
   }
 }
 
-solvers::TrajectoryResult run_tron(const ocp::Problem& problem,
-                                   const SolveSettings& s,
-                                   std::ostream* log,
-                                   const std::function<void()>& ready) {
-  solvers::TronIlqrOptions options;
-  if (s.max_iterations > 0) options.max_iterations = s.max_iterations;
-  if (!std::isnan(s.tolerance)) {
-    options.gap_tolerance = s.tolerance;
-    options.stationarity_tolerance = s.tolerance;
-  }
+/// TRON's eta schedule (--eta, --eta-decrease, --eta-min), the time limit, the log and the
+/// interrupt callback, for TronIlqrOptions and AugmentedLagrangianOptions alike.
+template <class Options>
+void apply_schedule_and_reporting(const SolveSettings& s, std::ostream* log, Options& options) {
   if (!std::isnan(s.eta)) {
     options.eta_initial = s.eta;
     // A small --eta alone should not clash with the default floor of the schedule.
@@ -99,6 +93,19 @@ solvers::TrajectoryResult run_tron(const ocp::Problem& problem,
   options.log = log;
   options.verbosity = s.verbosity;
   options.callback = stop_on_interrupt();
+}
+
+solvers::TrajectoryResult run_tron(const ocp::Problem& problem,
+                                   const SolveSettings& s,
+                                   std::ostream* log,
+                                   const std::function<void()>& ready) {
+  solvers::TronIlqrOptions options;
+  if (s.max_iterations > 0) options.max_iterations = s.max_iterations;
+  if (!std::isnan(s.tolerance)) {
+    options.gap_tolerance = s.tolerance;
+    options.stationarity_tolerance = s.tolerance;
+  }
+  apply_schedule_and_reporting(s, log, options);
   solvers::TronIlqr solver(problem, options);
   ready();
   const ocp::ControlTrajectory u0 =
@@ -198,16 +205,7 @@ solvers::TrajectoryResult run_constrained(const ocp::Problem& problem,
   if (s.max_iterations > 0) options.max_iterations = s.max_iterations;
   if (!std::isnan(s.tolerance)) options.stationarity_tolerance = s.tolerance;
   if (!std::isnan(s.violation_tolerance)) options.constraint_tolerance = s.violation_tolerance;
-  if (!std::isnan(s.eta)) {
-    options.eta_initial = s.eta;
-    if (std::isnan(s.eta_min)) options.eta_min = std::min(options.eta_min, s.eta);
-  }
-  if (!std::isnan(s.eta_decrease)) options.eta_decrease = s.eta_decrease;
-  if (!std::isnan(s.eta_min)) options.eta_min = s.eta_min;
-  if (!std::isnan(s.time_limit_s)) options.time_limit_s = s.time_limit_s;
-  options.log = log;
-  options.verbosity = s.verbosity;
-  options.callback = stop_on_interrupt();
+  apply_schedule_and_reporting(s, log, options);
   std::unique_ptr<solvers::AugmentedLagrangian> solver;
   try {
     solver = std::make_unique<solvers::AugmentedLagrangian>(problem, constraints, options);
