@@ -226,6 +226,38 @@ TEST_P(ConvexConstrained, IlqrInnerReachesTheSameOptimumOnSmoothData) {
   EXPECT_NEAR(a.objective, b.objective, 1e-7 * std::max(1.0, std::abs(b.objective)));
 }
 
+TEST_P(ConvexConstrained, AdmmInnerAgreesWithTronOnL1ControlCosts) {
+  // ADMM takes L1 costs on the controls only (ocp::l1_controls, which it recognises).
+  const ConstrainedCase k = make_case(GetParam());
+  const ConvexData& d = k.data;
+  ocp::Cost stage, terminal;
+  stage.set_smooth(std::make_unique<test::TestQuadratic>(d.H, d.h));
+  stage.add_max_terms(ocp::l1_controls(Eigen::Vector2d(0.3, 0.2)));
+  terminal.set_smooth(std::make_unique<test::TestQuadratic>(d.HT, d.hT));
+  const ocp::Problem problem(d.T, d.x0, std::make_unique<test::TestLinear>(d.A, d.B, d.c),
+                             std::move(stage), std::move(terminal));
+  AugmentedLagrangianOptions o;
+  o.method = AugmentedLagrangianInner::kAdmm;
+  o.max_iterations = 40;  // each outer iteration is a whole ADMM solve
+  AugmentedLagrangian admm(problem, k.constraints, o);
+  AugmentedLagrangian tron(problem, k.constraints);
+  const TrajectoryResult a = admm.solve(ocp::ControlTrajectory::Zero(2, k.data.T));
+  const TrajectoryResult b = tron.solve(ocp::ControlTrajectory::Zero(2, k.data.T));
+  ASSERT_EQ(b.status, core::Status::kConverged) << b.message;
+  EXPECT_EQ(a.solver, "admm-al");
+  // ADMM's own tolerances (1e-6 residuals) limit the agreement.
+  EXPECT_LE(a.max_violation, 1e-5) << a.message;
+  EXPECT_NEAR(a.objective, b.objective, 1e-4 * std::max(1.0, std::abs(b.objective))) << a.message;
+}
+
+TEST(AugmentedLagrangian, AdmmRejectsProblemsWithOtherMaxTerms) {
+  const ConstrainedCase k = make_case(1);
+  const ocp::Problem problem = test::make_problem(k.data);  // has max-of-affine terms
+  AugmentedLagrangianOptions o;
+  o.method = AugmentedLagrangianInner::kAdmm;
+  EXPECT_THROW(AugmentedLagrangian(problem, k.constraints, o), std::invalid_argument);
+}
+
 INSTANTIATE_TEST_SUITE_P(Seeds, ConvexConstrained, ::testing::Values(1u, 2u, 5u, 11u));
 
 // ---- nonlinear: a unicycle --------------------------------------------------------------------
