@@ -7,6 +7,9 @@
 #include <cmath>
 #include <memory>
 
+#include "experiments/diffdrive.hpp"
+#include "tests/ocp/models.hpp"
+#include "tests/solvers/satellite_problem.hpp"
 #include "tron/ocp/autodiff.hpp"
 #include "tron/ocp/integrators.hpp"
 #include "tron/ocp/linear_dynamics.hpp"
@@ -18,45 +21,10 @@
 namespace {
 
 using namespace tron::ocp;
-
-struct Unicycle {
-  template <class S>
-  void operator()(const Eigen::Matrix<S, 3, 1>& x,
-                  const Eigen::Matrix<S, 2, 1>& u,
-                  Eigen::Matrix<S, 3, 1>& xdot) const {
-    using std::cos;
-    using std::sin;
-    xdot[0] = u[0] * cos(x[2]);
-    xdot[1] = u[0] * sin(x[2]);
-    xdot[2] = u[1];
-  }
-};
-
-struct DiffDrive {
-  template <class S>
-  void operator()(const Eigen::Matrix<S, 3, 1>& x,
-                  const Eigen::Matrix<S, 2, 1>& u,
-                  Eigen::Matrix<S, 3, 1>& xdot) const {
-    using std::cos;
-    using std::sin;
-    const S v = (u[0] + u[1]) * 0.5;
-    xdot[0] = v * cos(x[2]);
-    xdot[1] = v * sin(x[2]);
-    xdot[2] = (u[1] - u[0]) * (1.0 / 2.58);
-  }
-};
-
-struct Obstacle {
-  template <class S>
-  void operator()(const Eigen::Matrix<S, 3, 1>& x,
-                  const Eigen::Matrix<S, 0, 1>&,
-                  Eigen::Matrix<S, 2, 1>& g) const {
-    using std::sqrt;
-    const S dx = x[0] - 1.0, dy = x[1] + 2.0;
-    g[0] = S(0.0);
-    g[1] = 10.0 * (3.675 - sqrt(dx * dx + dy * dy));
-  }
-};
+// The models of the ocp tests and the experiments, timed here as they are used there.
+using Unicycle = test_models::UnicycleOde;
+using DiffDrive = tron::experiments::DiffDriveKinematics;
+using test_models::NeedleStep;
 
 template <class Model>
 void linearize_benchmark(benchmark::State& state, Integrator integrator) {
@@ -102,7 +70,7 @@ void BM_UnicycleRk4Step(benchmark::State& state) {
 BENCHMARK(BM_UnicycleRk4Step);
 
 void BM_ObstacleHingeJacobians(benchmark::State& state) {
-  const AutoDiffMaxTerm<Obstacle, 3, 0, 2> term;
+  const AutoDiffMaxTerm<test_models::DiscObstacle, 3, 0, 2> term;
   Eigen::VectorXd x(3), u(2), g(2);
   x << 0.1, -0.2, 0.3;
   u << 1.0, 0.5;
@@ -116,7 +84,7 @@ void BM_ObstacleHingeJacobians(benchmark::State& state) {
 BENCHMARK(BM_ObstacleHingeJacobians);
 
 void BM_ObstacleHingeWeightedHessian(benchmark::State& state) {
-  const AutoDiffMaxTerm<Obstacle, 3, 0, 2> term;
+  const AutoDiffMaxTerm<test_models::DiscObstacle, 3, 0, 2> term;
   Eigen::VectorXd x(3), u(2), w(2);
   x << 0.1, -0.2, 0.3;
   u << 1.0, 0.5;
@@ -188,33 +156,8 @@ void BM_LinearDynamicsLinearize6x3(benchmark::State& state) {
 }
 BENCHMARK(BM_LinearDynamicsLinearize6x3);
 
-// The steerable needle's exact SE(3) step, state (p, r), control (v, w, k).
-struct NeedleStep {
-  double dt = 0.1;
-  template <class S>
-  void operator()(const Eigen::Matrix<S, 6, 1>& x,
-                  const Eigen::Matrix<S, 3, 1>& u,
-                  Eigen::Matrix<S, 6, 1>& next) const {
-    const Eigen::Matrix<S, 3, 1> r = x.template tail<3>();
-    Eigen::Matrix<S, 3, 1> phi;
-    phi << u[0] * u[2] * dt, S(0.0), u[1] * dt;
-    const Eigen::Matrix<S, 3, 3> R = so3_exp(r), dR = so3_exp(phi), V = se3_left_jacobian(phi);
-    Eigen::Matrix<S, 3, 3> R_next;
-    Eigen::Matrix<S, 3, 1> dp;
-    for (int i = 0; i < 3; ++i) {
-      dp[i] = V(i, 2) * (u[0] * dt);
-      for (int j = 0; j < 3; ++j) {
-        R_next(i, j) = R(i, 0) * dR(0, j) + R(i, 1) * dR(1, j) + R(i, 2) * dR(2, j);
-      }
-    }
-    const Eigen::Matrix<S, 3, 1> r_next = so3_log(R_next);
-    for (int i = 0; i < 3; ++i) {
-      next[i] = x[i] + R(i, 0) * dp[0] + R(i, 1) * dp[1] + R(i, 2) * dp[2];
-      next[3 + i] = r_next[i];
-    }
-  }
-};
-
+// The steerable needle's exact SE(3) step (tests/ocp/models.hpp), state (p, r), control
+// (v, w, k).
 void BM_NeedleSe3Linearize(benchmark::State& state) {
   const AutoDiffDynamics<NeedleStep, 6, 3> dynamics;
   Eigen::VectorXd x(6), u(3), next(6);
@@ -229,25 +172,11 @@ void BM_NeedleSe3Linearize(benchmark::State& state) {
 }
 BENCHMARK(BM_NeedleSe3Linearize);
 
-// True objective of a T = 100, 6-state, 3-control linear problem with L1 controls (rollout
-// included), the satellite task's shape.
+// True objective of the satellite task (T = 100, 6 states, 3 controls, L1 controls; rollout
+// included).
 void BM_ObjectiveSatelliteShape(benchmark::State& state) {
-  const int n = 6, m = 3, horizon = 100;
-  Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n);
-  A.topRightCorner(3, 3) = 0.1 * Eigen::MatrixXd::Identity(3, 3);
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, m);
-  B.bottomRows(3) = 0.1 * Eigen::MatrixXd::Identity(3, 3);
-  Cost stage;
-  auto quad = std::make_unique<QuadraticCost>(Eigen::MatrixXd::Zero(n, n),
-                                              Eigen::MatrixXd::Identity(m, m));
-  quad->set_scale(0.5);
-  stage.set_smooth(std::move(quad));
-  stage.add_max_terms(l1_controls(Eigen::VectorXd::Constant(m, 100.0)));
-  Cost terminal;
-  terminal.set_smooth(std::make_unique<QuadraticCost>(100.0 * Eigen::MatrixXd::Identity(n, n)));
-  const Problem problem(horizon, Eigen::VectorXd::Ones(n), std::make_unique<LinearDynamics>(A, B),
-                        std::move(stage), std::move(terminal));
-  const Eigen::MatrixXd u = Eigen::MatrixXd::Constant(m, horizon, 0.01);
+  const Problem problem = tron::solvers::test::satellite_problem();
+  const Eigen::MatrixXd u = Eigen::MatrixXd::Constant(3, 100, 0.01);
   for (auto _ : state) benchmark::DoNotOptimize(problem.objective(u));
 }
 BENCHMARK(BM_ObjectiveSatelliteShape);

@@ -100,19 +100,43 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   using MatUX = Eigen::Matrix<double, Nu, Nx>;
   using MatUU = Eigen::Matrix<double, Nu, Nu>;
 
+  // Dynamics and objective derivatives along a trajectory, t = 0..T (fx, fu, lu, lux, luu:
+  // t < T).
+  struct Derivatives {
+    Derivatives(int T, int n, int m)
+        : fx(T, MatXX::Zero(n, n)),
+          fu(T, MatXU::Zero(n, m)),
+          lx(T + 1, VecX::Zero(n)),
+          lu(T, VecU::Zero(m)),
+          lxx(T + 1, MatXX::Zero(n, n)),
+          lux(T, MatUX::Zero(m, n)),
+          luu(T, MatUU::Zero(m, m)) {}
+    void swap(Derivatives& other) {
+      fx.swap(other.fx);
+      fu.swap(other.fu);
+      lx.swap(other.lx);
+      lu.swap(other.lu);
+      lxx.swap(other.lxx);
+      lux.swap(other.lux);
+      luu.swap(other.luu);
+    }
+    std::vector<MatXX> fx;
+    std::vector<MatXU> fu;
+    std::vector<VecX> lx;
+    std::vector<VecU> lu;
+    std::vector<MatXX> lxx;
+    std::vector<MatUX> lux;
+    std::vector<MatUU> luu;
+  };
+
   IlqrWorkspaceT(const ocp::Problem& problem, const IlqrOptions& options)
       : problem_(problem),
         options_(options),
         T_(problem.horizon()),
         n_(problem.state_dim()),
         m_(problem.control_dim()),
-        fx_(T_, MatXX::Zero(n_, n_)),
-        fu_(T_, MatXU::Zero(n_, m_)),
-        lx_(T_ + 1, VecX::Zero(n_)),
-        lu_(T_, VecU::Zero(m_)),
-        lxx_(T_ + 1, MatXX::Zero(n_, n_)),
-        lux_(T_, MatUX::Zero(m_, n_)),
-        luu_(T_, MatUU::Zero(m_, m_)),
+        d_(T_, n_, m_),
+        d_trial_(T_, n_, m_),
         k_(T_, VecU::Zero(m_)),
         K_(T_, MatUX::Zero(m_, n_)),
         x_trial_(n_, T_ + 1),
@@ -161,6 +185,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       c_ = c;
       At_ = A_.transpose();
       Bt_ = B_.transpose();
+      for (int t = 0; t < T_; ++t) {
+        d_.fx[t] = d_trial_.fx[t] = A_;
+        d_.fu[t] = d_trial_.fu[t] = B_;
+      }
     }
     Vx_.setZero();
     Vxx_.setZero();
@@ -177,7 +205,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     IlqrRun out;
     if (x.rows() != n_ || x.cols() != T_ + 1) x.resize(n_, T_ + 1);
 
-    double J = rollout_value(objective, u, x);
+    // One pass: rollout, objective and derivatives (the objective is the sum of the values
+    // the derivative calls return).
+    double gnorm = 0.0;
+    double J = rollout_derivatives(objective, u, x, &gnorm);
     last_objective = J;
     out.objective = J;
     if (!std::isfinite(J) || !x.allFinite()) {
@@ -186,7 +217,6 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
                     "the rollout of the initial controls is not finite");
       return out;
     }
-    double gnorm = derivatives(objective, u, x);
     out.gradient_norm = gnorm;
     if (!std::isfinite(gnorm)) {
       out.status = core::Status::kNumericalError;
@@ -264,11 +294,21 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       bool any_finite = false;
       double J_trial = J;
       ls_this_iteration = 0;
+      // While full steps are being accepted, the full step's trial also evaluates the
+      // derivatives there (into d_trial_), taken over if it is accepted; other trials evaluate
+      // the objective only. The second derivatives are needed only if another iteration may
+      // follow.
+      const bool hessians_next = it < max_iterations;
+      bool trial_has_derivatives = false;
       const double noise = 1e3 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(J));
       for (int ls = 0; ls < options_.max_line_search_steps; ++ls, alpha *= options_.backtrack) {
         ++ls_this_iteration;
         ++counters.line_search_steps;
-        J_trial = trial_rollout(objective, u, x, alpha);
+        trial_has_derivatives = ls == 0 && speculate_;
+        J_trial = trial_rollout(objective, u, x, alpha,
+                                !trial_has_derivatives ? Pass::kValue
+                                : hessians_next        ? Pass::kDerivatives
+                                                       : Pass::kGradient);
         if (!std::isfinite(J_trial) || !x_trial_.allFinite()) continue;
         any_finite = true;
         if (polish) {
@@ -292,6 +332,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       }
       counters.times.line_search_s += seconds_since(ls_start);
       if (!accepted) {
+        speculate_ = false;
         ++counters.rejected_steps;
         mu = std::max(options_.regularization_min, mu * options_.regularization_increase);
         if (!any_finite) {
@@ -311,7 +352,9 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         }
         continue;
       }
-      // Accept.
+      // Accept. Speculate on the next full step when this one was taken and decreased the
+      // objective by at least half of what the model predicted (the model is then good).
+      speculate_ = ls_this_iteration == 1 && J - J_trial >= 0.5 * predicted;
       const double step = (u_trial_ - u).cwiseAbs().maxCoeff();
       const double decrease = J - J_trial;
       const double J_old = J;
@@ -322,8 +365,14 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       out.objective = J;
       mu *= options_.regularization_decrease;
       if (mu < options_.regularization_min) mu = 0.0;
-      // The second derivatives are needed only if another iteration may follow.
-      gnorm = derivatives(objective, u, x, /*hessians=*/it < max_iterations);
+      if (trial_has_derivatives) {
+        const Clock::time_point adjoint_start = Clock::now();
+        d_.swap(d_trial_);
+        gnorm = adjoint(d_, hessians_next);
+        counters.times.derivatives_s += seconds_since(adjoint_start);
+      } else {
+        gnorm = derivatives(objective, u, x, hessians_next);
+      }
       out.gradient_norm = gnorm;
       if (!std::isfinite(gnorm)) {
         out.status = core::Status::kNumericalError;
@@ -396,67 +445,100 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     }
   }
 
-  // Rolls u out into x; returns the objective.
-  double rollout_value(StageObjective& objective,
-                       const ocp::ControlTrajectory& u,
-                       ocp::StateTrajectory& x) {
-    const ocp::Dynamics& dynamics = problem_.dynamics();
-    x.col(0) = problem_.x0();
-    double J = 0.0;
-    for (int t = 0; t < T_; ++t) {
-      J += objective.value(t, x.col(t), u.col(t));
-      step(dynamics, t, x, u, x);
+  // What a pass along a trajectory evaluates at each step.
+  enum class Pass { kValue, kGradient, kDerivatives };
+
+  // Evaluates the objective at step t of (x, u) (t = T: the terminal step) as `pass` says,
+  // writing derivatives into `d` (and the dynamics Jacobians unless they are constant);
+  // returns s_t.
+  double evaluate_step(StageObjective& objective,
+                       Pass pass,
+                       Derivatives& d,
+                       int t,
+                       const ocp::StateTrajectory& x,
+                       const ocp::ControlTrajectory& u) {
+    if (t == T_) {
+      switch (pass) {
+        case Pass::kValue: return objective.value(T_, x.col(T_), no_u_);
+        case Pass::kGradient:
+          return objective.gradient(T_, x.col(T_), no_u_, d.lx[T_], no_lu_, d.lxx[T_], no_lux_,
+                                    no_luu_);
+        case Pass::kDerivatives:
+          return objective.derivatives(T_, x.col(T_), no_u_, d.lx[T_], no_lu_, d.lxx[T_],
+                                       no_lux_, no_luu_);
+      }
     }
-    return J + objective.value(T_, x.col(T_), no_u_);
+    if (pass == Pass::kValue) return objective.value(t, x.col(t), u.col(t));
+    if (!linear_) {
+      problem_.dynamics().linearize(t, x.col(t), u.col(t), x_next_, d.fx[t], d.fu[t]);
+    }
+    if (pass == Pass::kGradient) {
+      return objective.gradient(t, x.col(t), u.col(t), d.lx[t], d.lu[t], d.lxx[t], d.lux[t],
+                                d.luu[t]);
+    }
+    return objective.derivatives(t, x.col(t), u.col(t), d.lx[t], d.lu[t], d.lxx[t], d.lux[t],
+                                 d.luu[t]);
   }
 
   // Derivatives at (x, u) and the exact gradient dJ/du by the adjoint pass; returns its
   // inf-norm (NaN when anything is not finite). With `hessians` false only the first
-  // derivatives are asked for (StageObjective::gradient) and lxx_, lux_, luu_ are left
+  // derivatives are asked for (StageObjective::gradient) and lxx, lux, luu are left
   // unspecified: for the last iterate of a run, where only the gradient norm is needed.
   double derivatives(StageObjective& objective,
                      const ocp::ControlTrajectory& u,
                      const ocp::StateTrajectory& x,
                      bool hessians = true) {
     const Clock::time_point start = Clock::now();
+    const Pass pass = hessians ? Pass::kDerivatives : Pass::kGradient;
+    for (int t = 0; t <= T_; ++t) evaluate_step(objective, pass, d_, t, x, u);
+    const double gnorm = adjoint(d_, hessians);
+    counters.times.derivatives_s += seconds_since(start);
+    return gnorm;
+  }
+
+  // Rolls u out into x with the derivatives along the way (into d_); returns the objective
+  // and sets *gnorm as derivatives() does.
+  double rollout_derivatives(StageObjective& objective,
+                             const ocp::ControlTrajectory& u,
+                             ocp::StateTrajectory& x,
+                             double* gnorm) {
+    const Clock::time_point start = Clock::now();
     const ocp::Dynamics& dynamics = problem_.dynamics();
+    x.col(0) = problem_.x0();
+    double J = 0.0;
     for (int t = 0; t < T_; ++t) {
-      if (!linear_ || !linear_cached_) {
-        dynamics.linearize(t, x.col(t), u.col(t), x_next_, fx_[t], fu_[t]);
-      }
-      if (hessians) {
-        objective.derivatives(t, x.col(t), u.col(t), lx_[t], lu_[t], lxx_[t], lux_[t], luu_[t]);
-      } else {
-        objective.gradient(t, x.col(t), u.col(t), lx_[t], lu_[t], lxx_[t], lux_[t], luu_[t]);
-      }
+      J += evaluate_step(objective, Pass::kDerivatives, d_, t, x, u);
+      step(dynamics, t, x, u, x);
     }
-    if (hessians) {
-      objective.derivatives(T_, x.col(T_), no_u_, lx_[T_], no_lu_, lxx_[T_], no_lux_, no_luu_);
-    } else {
-      objective.gradient(T_, x.col(T_), no_u_, lx_[T_], no_lu_, lxx_[T_], no_lux_, no_luu_);
-    }
-    if (linear_) linear_cached_ = true;
-    // Adjoint: p_T = lx_T, grad_t = lu_t + fu_t' p_{t+1}, p_t = lx_t + fx_t' p_{t+1}.
+    J += evaluate_step(objective, Pass::kDerivatives, d_, T_, x, u);
+    *gnorm = adjoint(d_, true);
+    counters.times.derivatives_s += seconds_since(start);
+    return J;
+  }
+
+  // The adjoint pass over `d`: p_T = lx_T, grad_t = lu_t + fu_t' p_{t+1},
+  // p_t = lx_t + fx_t' p_{t+1}; returns max_t |grad_t|_inf, NaN when a gradient (or, with
+  // `hessians`, a second derivative) is not finite.
+  double adjoint(const Derivatives& d, bool hessians) {
     double gnorm = 0.0;
-    p_ = lx_[T_];
-    bool finite = !hessians || lxx_[T_].allFinite();
+    p_ = d.lx[T_];
+    bool finite = !hessians || d.lxx[T_].allFinite();
     for (int t = T_ - 1; t >= 0; --t) {
       if (!linear_) {
-        At_ = fx_[t].transpose();
-        Bt_ = fu_[t].transpose();
+        At_ = d.fx[t].transpose();
+        Bt_ = d.fu[t].transpose();
       }
-      grad_u_ = lu_[t];
+      grad_u_ = d.lu[t];
       grad_u_.noalias() += Bt_ * p_;
       finite = finite && grad_u_.allFinite();
       if (hessians) {
-        finite = finite && lxx_[t].allFinite() && lux_[t].allFinite() && luu_[t].allFinite();
+        finite = finite && d.lxx[t].allFinite() && d.lux[t].allFinite() && d.luu[t].allFinite();
       }
       if (finite) gnorm = std::max(gnorm, grad_u_.cwiseAbs().maxCoeff());
-      p_next_ = lx_[t];
+      p_next_ = d.lx[t];
       p_next_.noalias() += At_ * p_;
       p_.swap(p_next_);
     }
-    counters.times.derivatives_s += seconds_since(start);
     return finite ? gnorm : std::numeric_limits<double>::quiet_NaN();
   }
 
@@ -464,28 +546,28 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   // Every product has a column-major left factor (transposes are copied first), so that the
   // fixed-size products vectorise.
   bool backward(double mu_value, double rcond = 0.0) {
-    Vx_ = lx_[T_];
-    Vxx_ = lxx_[T_];
+    Vx_ = d_.lx[T_];
+    Vxx_ = d_.lxx[T_];
     dV1_ = 0.0;
     dV2_ = 0.0;
     for (int t = T_ - 1; t >= 0; --t) {
-      const MatXX& A = fx_[t];
-      const MatXU& B = fu_[t];
+      const MatXX& A = d_.fx[t];
+      const MatXU& B = d_.fu[t];
       if (!linear_) {
         At_ = A.transpose();
         Bt_ = B.transpose();
       }
-      Qx_ = lx_[t];
+      Qx_ = d_.lx[t];
       Qx_.noalias() += At_ * Vx_;
-      Qu_ = lu_[t];
+      Qu_ = d_.lu[t];
       Qu_.noalias() += Bt_ * Vx_;
       VxxFx_.noalias() = Vxx_ * A;
       VxxFu_.noalias() = Vxx_ * B;
-      Qxx_ = lxx_[t];
+      Qxx_ = d_.lxx[t];
       Qxx_.noalias() += At_ * VxxFx_;
-      Qux_ = lux_[t];
+      Qux_ = d_.lux[t];
       Qux_.noalias() += Bt_ * VxxFx_;
-      Quu_ = luu_[t];
+      Quu_ = d_.luu[t];
       Quu_.noalias() += Bt_ * VxxFu_;
       if (!gains(t, mu_value, rcond)) return false;
       const VecU& k = k_[t];
@@ -554,10 +636,12 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   }
 
   // u_trial = u + alpha k + K (x_trial - x), rolled out into x_trial; returns the objective.
+  // With a pass other than kValue, the derivatives at the trial point go into d_trial_.
   double trial_rollout(StageObjective& objective,
                        const ocp::ControlTrajectory& u,
                        const ocp::StateTrajectory& x,
-                       double alpha) {
+                       double alpha,
+                       Pass pass = Pass::kValue) {
     const ocp::Dynamics& dynamics = problem_.dynamics();
     x_trial_.col(0) = problem_.x0();
     double J = 0.0;
@@ -566,10 +650,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       Eigen::Map<VecU> u_t = ucol(u_trial_, t);
       u_t = ucol(u, t) + alpha * k_[t];
       u_t.noalias() += K_[t] * dx_;
-      J += objective.value(t, x_trial_.col(t), u_trial_.col(t));
+      J += evaluate_step(objective, pass, d_trial_, t, x_trial_, u_trial_);
       step(dynamics, t, x_trial_, u_trial_, x_trial_);
     }
-    return J + objective.value(T_, x_trial_.col(T_), no_u_);
+    return J + evaluate_step(objective, pass, d_trial_, T_, x_trial_, u_trial_);
   }
 
   // Records row `iteration`; false (with status set) when the callback asks to stop.
@@ -606,13 +690,8 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   const ocp::Problem& problem_;
   IlqrOptions options_;  // a copy: the owning Ilqr may move
   int T_, n_, m_;
-  std::vector<MatXX> fx_;
-  std::vector<MatXU> fu_;
-  std::vector<VecX> lx_;
-  std::vector<VecU> lu_;
-  std::vector<MatXX> lxx_;
-  std::vector<MatUX> lux_;
-  std::vector<MatUU> luu_;
+  Derivatives d_;        // at the current iterate
+  Derivatives d_trial_;  // at the full-step trial point (taken over when it is accepted)
   std::vector<VecU> k_;
   std::vector<MatUX> K_;
   Eigen::MatrixXd x_trial_, u_trial_;
@@ -644,8 +723,8 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   MatXU Qxu_, Kt_;  // Qux', K'
   double dV1_ = 0.0, dV2_ = 0.0;
   bool gains_minimise_ = false;
+  bool speculate_ = true;  // the last line search took the full step
   bool linear_;
-  bool linear_cached_ = false;
 };
 
 /// The workspace for the problem's sizes: fixed-size code for common (n, m), else dynamic.
