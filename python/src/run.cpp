@@ -84,7 +84,9 @@ does: writes out/<experiment>/<solver>.json, the figures (figures=True) and out/
 returns the summary rows as dicts (task, solver, status, objective, time_s, outer_iterations,
 inner_iterations, sparsity, min_clearance, goal_distance). solvers: only these (default all);
 quick: shorter runs; data: data file override (lasso CSV); progress / log: True for
-sys.stdout, a file-like object, or False.)doc");
+sys.stdout, a file-like object, or False. Ctrl-C stops the running solver at the end of its
+iteration (its result is written with status 'interrupted'), starts nothing more and raises
+KeyboardInterrupt. Unknown experiments or solvers raise ValueError.)doc");
 }
 
 }  // namespace tron::python

@@ -6,6 +6,7 @@ solve or a run raises KeyboardInterrupt at the end of the current iteration."""
 import json
 import signal
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -117,18 +118,33 @@ def test_ctrl_c_during_a_solve_without_the_gil_raises_keyboard_interrupt():
 
 @main_thread_only
 def test_ctrl_c_during_tron_run_raises_keyboard_interrupt_and_starts_nothing_more(tmp_path):
-    # The lasso takes milliseconds, the diff drive's TRON seconds: the signal comes during the
-    # latter, which must stop; the needle and satellite runs after it must not start.
-    seen = []
-    timer = interrupt_main_soon(0.5, seen)
+    # The lasso takes milliseconds, the diff drive's TRON seconds (a hundred outer iterations):
+    # SIGINT goes as soon as the lasso's result is written: the diff drive is then either not
+    # started yet (it must not start) or solving (it must stop at the end of its iteration);
+    # the needle and satellite runs after it must not start.
+    lasso = tmp_path / "lasso" / "tron.json"
+
+    def interrupt_after_lasso():
+        for _ in range(60000):
+            if lasso.exists():
+                break
+            time.sleep(0.001)
+        signal.pthread_kill(threading.main_thread().ident, signal.SIGINT)
+
+    trigger = threading.Thread(target=interrupt_after_lasso)
+    trigger.start()
     try:
         with pytest.raises(KeyboardInterrupt):
             tron.run("all", solvers=["tron"], out=str(tmp_path), figures=False, progress=False)
     finally:
-        timer.join()
+        trigger.join()
     assert not (tmp_path / "needle" / "tron.json").exists()
     assert not (tmp_path / "satellite" / "tron.json").exists()
-    # The results written, in run order: the last one is the interrupted one.
-    written = [tmp_path / task / "tron.json" for task in ("lasso", "diffdrive")]
-    statuses = [json.loads(path.read_text())["status"] for path in written if path.exists()]
-    assert statuses[-1] == "interrupted"
+    assert json.loads(lasso.read_text())["status"] == "max_iterations"
+    diffdrive = tmp_path / "diffdrive" / "tron.json"
+    if diffdrive.exists():
+        interrupted = json.loads(diffdrive.read_text())
+        assert interrupted["status"] == "interrupted"
+        # Stopped at the end of the iteration the signal came in (row 0 = the initial guess).
+        budget = tron.experiments.diffdrive().solver_options["tron"]["max_iterations"]
+        assert interrupted["iterations"] < budget
