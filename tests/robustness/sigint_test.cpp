@@ -113,15 +113,14 @@ std::string read_until(int fd, Done done, double timeout_s) {
   return out;
 }
 
-// Reads the child's stdout until it contains `marker` (the header `tron solve ...`, flushed
-// before the solve starts) or `timeout_s` passed, then gives the solve `settle_s` seconds to
-// run its first iterations (the iteration rows themselves sit in stdout's pipe buffer).
-std::string wait_for_start(int fd, const std::string& marker, double timeout_s, double settle_s) {
-  std::string out = read_until(
-      fd, [&](const std::string& text) { return text.find(marker) != std::string::npos; },
+// Reads the child's stdout until iteration row 1 has arrived (so the command is solving, past
+// its initial guess) or `timeout_s` passed; returns what it read. `tron solve` writes its log
+// through stdout's buffer, which reaches the pipe in blocks of some 60 rows: the wait is for
+// output, however long the machine takes to produce it.
+std::string wait_for_first_iteration(int fd, double timeout_s) {
+  return read_until(
+      fd, [](const std::string& text) { return text.find("\n   1 ") != std::string::npos; },
       timeout_s);
-  std::this_thread::sleep_for(std::chrono::duration<double>(settle_s));
-  return out;
 }
 
 // Waits up to timeout_s for the child; SIGKILLs it (and returns -1) when it does not exit.
@@ -162,7 +161,8 @@ TEST(Sigint, SolveWritesTheBestResultWithStatusInterrupted) {
 
   Child child = start_solve(problem_path, result_path);
   ASSERT_GT(child.pid, 0);
-  const std::string log = wait_for_start(child.stdout_fd, "tron solve", 60.0, 1.5);
+  const std::string log = wait_for_first_iteration(child.stdout_fd, 60.0);
+  ASSERT_NE(log.find("\n   1 "), std::string::npos) << log;
   ASSERT_EQ(kill(child.pid, SIGINT), 0);
   const int code = wait_exit(child.pid, 60.0);
   close(child.stdout_fd);
@@ -181,7 +181,8 @@ TEST(Sigint, SecondInterruptExitsAtOnce) {
 
   Child child = start_solve(problem_path, result_path);
   ASSERT_GT(child.pid, 0);
-  const std::string log = wait_for_start(child.stdout_fd, "tron solve", 60.0, 1.0);
+  const std::string log = wait_for_first_iteration(child.stdout_fd, 60.0);
+  ASSERT_NE(log.find("\n   1 "), std::string::npos) << log;
   ASSERT_EQ(kill(child.pid, SIGINT), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_EQ(kill(child.pid, SIGINT), 0);
