@@ -677,6 +677,32 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     return J + evaluate_step(objective, pass, d_trial_, T_, x_trial_, u_trial_);
   }
 
+  // Control bounds (Tassa, Mansard & Todorov 2014): k_t solves the box QP
+  //   min 0.5 k'(Quu + mu I)k + Qu'k  s.t.  u_min - u_t <= k <= u_max - u_t
+  // by projected Newton, warm-started from the previous iteration's k_t (saved in box_k_ by
+  // gains()); K_t = -H_ff^-1 Qux on the free rows and 0 on the clamped ones. Called only when
+  // the unconstrained step leaves the box. False when H_ff is not positive definite.
+  bool box_gains(int t) {
+    const auto u_t = u_linearized_->col(t);
+    box_lo_ = problem_.control_min() - u_t;
+    box_hi_ = problem_.control_max() - u_t;
+    const BoxQpStatus status = box_qp_.solve(Quu_reg_, Qu_, box_lo_, box_hi_, box_k_);
+    if (status == BoxQpStatus::kNotPositiveDefinite) return false;
+    k_[t] = box_k_;
+    MatUX& K = K_[t];
+    if (!box_qp_.has_factor()) {
+      K.setZero();  // every component clamped
+      return box_k_.allFinite();
+    }
+    box_rhs_ = Qux_;
+    for (int i = 0; i < m_; ++i) {
+      if (!box_qp_.free_set()[i]) box_rhs_.row(i).setZero();
+    }
+    K = box_qp_.free_factor().solve(box_rhs_);
+    K *= -1.0;
+    return box_k_.allFinite();
+  }
+
   // True when u_t + k_t (k_t the unconstrained minimiser of the step's model) lies in the box:
   // then it solves the box QP too and the unconstrained gains stand.
   bool inside_box(int t) const {
