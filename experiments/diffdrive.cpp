@@ -159,6 +159,14 @@ solvers::TronIlqrOptions DiffDriveTask::tron_options() const {
   options.eta_decrease = tron_eta_decrease;
   options.eta_min = std::min(tron_eta_min, tron_eta);
   options.initial_theta = Eigen::Vector2d(0.9, 0.1);
+  options.stationarity_tolerance = tron_stationarity_tolerance;
+  return options;
+}
+
+solvers::TronIlqrOptions DiffDriveTask::paper_tron_options() const {
+  solvers::TronIlqrOptions options = tron_options();
+  options.eta_initial = options.eta_min = tron_paper_eta;
+  options.eta_decrease = 1.0;
   return options;
 }
 

@@ -52,13 +52,18 @@ struct DiffDriveTask {
   double robot_radius = 1.675;
   double rho = 10.0;
   double nu = 1.0;
-  double tron_eta = 1.0;
-  /// eta_{k+1} = max(tron_eta_min, tron_eta_decrease * eta_k). The paper keeps eta fixed
-  /// (tron_eta_decrease = 1); a geometric decrease (Algorithm 1's schedule) is the default here
-  /// because with eta fixed the iteration budget ends with near-zeros at 1e-7 instead of exact
-  /// zeros and penetrations of 1e-5 (docs/experiments.md).
-  double tron_eta_decrease = 0.95;
+  /// The paper's fixed eta (EXPERIMENTS.md), used by paper_tron_options().
+  double tron_paper_eta = 1.0;
+  /// eta_{k+1} = max(tron_eta_min, tron_eta_decrease * eta_k). The paper keeps eta = 1 fixed;
+  /// a geometric decrease (Algorithm 1's schedule) is the default here because with eta fixed
+  /// the iteration budget ends with penetrations of 1e-5 (docs/experiments.md). From eta = 2,
+  /// 0.7 per outer iteration.
+  double tron_eta = 2.0;
+  double tron_eta_decrease = 0.7;
   double tron_eta_min = 1e-6;
+  /// TRON stops when its stationarity measure is below this (the clearance is then at -1e-8
+  /// or better and the objective settled to 1e-9 relative).
+  double tron_stationarity_tolerance = 1e-6;
   /// Walls: the free box is [x_min, x_max] x [y_min, y_max].
   double x_min = -20.0, x_max = 20.0, y_min = -30.0, y_max = 30.0;
 
@@ -73,9 +78,11 @@ struct DiffDriveTask {
   ocp::Problem problem() const;
   /// Zero controls.
   ocp::ControlTrajectory initial_controls() const;
-  /// Duals (0.9, 0.1) on (0, -rho nu d), eta from 1 (schedule above), `iterations` outer
+  /// Duals (0.9, 0.1) on (0, -rho nu d), eta from 2 (schedule above), `iterations` outer
   /// iterations.
   solvers::TronIlqrOptions tron_options() const;
+  /// The paper's own TRON setting: tron_options() with eta fixed at tron_paper_eta.
+  solvers::TronIlqrOptions paper_tron_options() const;
   /// iLQR on the non-smooth cost, `iterations` iterations.
   solvers::IlqrOptions ilqr_options() const;
 

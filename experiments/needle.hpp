@@ -41,13 +41,22 @@ struct NeedleTask {
   int iterations = 100;
   double spin_weight = 10.0;  ///< the L1 weight on |w_t|
   double admm_rho = 100.0;
+  /// The paper's fixed eta (EXPERIMENTS.md), used by paper_tron_options().
+  double tron_paper_eta = 0.3;
   double tron_eta = 0.3;
   /// eta_{k+1} = max(tron_eta_min, tron_eta_decrease * eta_k). The paper keeps eta fixed
   /// (tron_eta_decrease = 1); a geometric decrease (Algorithm 1's schedule) is the default here
   /// because with eta fixed the iteration budget ends with near-zeros at 1e-7 instead of exact
-  /// zeros and penetrations of 1e-5 (docs/experiments.md).
-  double tron_eta_decrease = 0.95;
+  /// zeros (docs/experiments.md).
+  double tron_eta_decrease = 0.7;
   double tron_eta_min = 1e-6;
+  /// TRON stops when its stationarity measure is below this: the spin rates' zeros are exact
+  /// and the objective settled to 1e-9 relative by then; the default 1e-9 spends most of the
+  /// budget polishing digits that the task does not report.
+  double tron_stationarity_tolerance = 1e-6;
+  /// Inner iLQR iterations per dual update at most (the early outer iterations do not need a
+  /// converged inner solve).
+  int tron_max_inner_iterations = 20;
 
   /// min sum_{t<T} [ 1/2 (u-ubar)'R(u-ubar) + 10|w_t| ] + sum_{0<t<T} B(p_t)
   ///     + 1/2 (x_T - g)'Q(x_T - g),  Q = 100 I, R = diag(1.5, 0.5, 1), ubar = (0.9, 0, 1),
@@ -58,6 +67,8 @@ struct NeedleTask {
   ocp::ControlTrajectory initial_controls() const;
   /// Duals (0.55, 0.45), eta from 0.3 (schedule above), `iterations` outer iterations.
   solvers::TronIlqrOptions tron_options() const;
+  /// The paper's own TRON setting: tron_options() with eta fixed at tron_paper_eta.
+  solvers::TronIlqrOptions paper_tron_options() const;
   /// iLQR on the non-smooth cost, `iterations` iterations.
   solvers::IlqrOptions ilqr_options() const;
   /// ADMM splitting w with rho = 100, `iterations` iterations.

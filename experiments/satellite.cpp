@@ -91,6 +91,13 @@ solvers::TronIlqrOptions SatelliteTask::tron_options() const {
   return options;
 }
 
+solvers::TronIlqrOptions SatelliteTask::paper_tron_options() const {
+  solvers::TronIlqrOptions options = tron_options();
+  options.eta_initial = options.eta_min = tron_paper_eta;
+  options.eta_decrease = 1.0;
+  return options;
+}
+
 solvers::IlqrOptions SatelliteTask::ilqr_options() const {
   solvers::IlqrOptions options;
   options.max_iterations = iterations;

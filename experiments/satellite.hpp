@@ -37,13 +37,17 @@ struct SatelliteTask {
   double l1_weight = 100.0;
   double terminal_weight = 100.0;
   double admm_rho = 1.0;
-  double tron_eta = 0.1;
-  /// eta_{k+1} = max(tron_eta_min, tron_eta_decrease * eta_k). The paper keeps eta fixed
-  /// (tron_eta_decrease = 1); a geometric decrease (Algorithm 1's schedule) is the default here
-  /// because with eta fixed the iteration budget ends with near-zeros at 1e-7 instead of exact
-  /// zeros and penetrations of 1e-5 (docs/experiments.md).
-  double tron_eta_decrease = 0.95;
-  double tron_eta_min = 1e-6;
+  /// The paper's fixed eta (EXPERIMENTS.md), used by paper_tron_options().
+  double tron_paper_eta = 0.1;
+  /// eta_k = max(tron_eta_min, tron_eta * tron_eta_decrease^k). The paper keeps eta = 0.1 fixed;
+  /// a fixed eta makes the outer loop a linearly converging proximal method on the duals (437
+  /// inner iterations with 0.95 per step from 0.1). Starting smooth (eta = 100, where the
+  /// first smoothed problem is nearly the LQ problem without the L1 terms) and dividing by
+  /// about 3 per outer iteration down to 3e-4 reaches the certified optimum in about 16 outer
+  /// and 90 inner iterations (docs/benchmarks.md); the duals then make the zeros exact.
+  double tron_eta = 100.0;
+  double tron_eta_decrease = 0.3;
+  double tron_eta_min = 3e-4;
 
   static ClohessyWiltshire model();
   static Eigen::Matrix<double, 6, 1> x0();
@@ -53,8 +57,10 @@ struct SatelliteTask {
   ocp::Problem problem() const;
   /// (1, 1, 1) at every step.
   ocp::ControlTrajectory initial_controls() const;
-  /// Duals 0.5, eta from 0.1 (schedule above), `iterations` outer iterations, certificate on.
+  /// Duals 0.5, eta from 100 (schedule above), `iterations` outer iterations, certificate on.
   solvers::TronIlqrOptions tron_options() const;
+  /// The paper's own TRON setting: tron_options() with eta fixed at tron_paper_eta.
+  solvers::TronIlqrOptions paper_tron_options() const;
   solvers::IlqrOptions ilqr_options() const;
   /// ADMM on all three components, rho = 1.
   solvers::AdmmOptions admm_options() const;

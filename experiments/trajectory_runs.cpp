@@ -110,11 +110,9 @@ std::vector<SolverRun> standard_runs(const Task& task, const ocp::Problem& probl
                     solvers::TronIlqr solver(problem, o);
                     return solver.solve(task.initial_controls());
                   }});
-  // The paper's own setting: eta fixed at its initial value.
+  // The paper's own setting: eta fixed at the paper's value.
   runs.push_back({"tron_paper", [&task, &problem, log] {
-                    solvers::TronIlqrOptions o = task.tron_options();
-                    o.eta_decrease = 1.0;
-                    o.eta_min = o.eta_initial;
+                    solvers::TronIlqrOptions o = task.paper_tron_options();
                     o.log = log;
                     solvers::TronIlqr solver(problem, o);
                     return solver.solve(task.initial_controls());

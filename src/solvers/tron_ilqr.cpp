@@ -31,6 +31,8 @@ std::string TronIlqrOptions::validate() const {
                 "must lie in (0, 1]");
   rules.require(std::isfinite(eta_min) && eta_min > 0.0 && eta_min <= eta_initial, "eta_min",
                 eta_min, "must be finite, > 0 and <= eta_initial");
+  rules.require(detail::finite_nonnegative(cost_scale), "cost_scale", cost_scale,
+                "must be finite and >= 0");
   for (Eigen::Index j = 0; j < initial_theta.size(); ++j) {
     const std::string field = "initial_theta[" + std::to_string(j) + "]";
     rules.require(std::isfinite(initial_theta[j]) && initial_theta[j] > 0.0, field.c_str(),
@@ -86,7 +88,29 @@ int largest_piece_count(const ocp::Problem& problem) {
   return std::max({1, problem.stage_cost().max_pieces(), problem.terminal_cost().max_pieces()});
 }
 
+// The smallest automatic cost scale: keeps eta and the tolerances positive when the objective
+// is exactly 0.
+constexpr double kSmallestCostScale = 1e-30;
+
+// Objectives within this relative distance of the best are ties (rounding of the sum over the
+// horizon); the later iterate of a tie is kept (its duals are further along).
+constexpr double kObjectiveTie = 1e-12;
+
 }  // namespace
+
+double tron_cost_scale(const TronIlqrOptions& options, double best_objective) {
+  if (options.cost_scale > 0.0) return options.cost_scale;
+  const double a = std::abs(best_objective);
+  if (!std::isfinite(a)) return 1.0;
+  return std::clamp(a, kSmallestCostScale, 1.0);
+}
+
+double tron_relative_gap(double objective, double lower_bound, double cost_scale) {
+  const double difference = objective - lower_bound;
+  const double denominator = std::max(std::abs(objective), cost_scale);
+  if (!(difference > 0.0)) return std::isnan(difference) ? difference : 0.0;
+  return difference / denominator;
+}
 
 class TronIlqrWorkspace {
  public:
@@ -98,7 +122,10 @@ class TronIlqrWorkspace {
         truth(problem),
         certificate(problem),
         g(largest_piece_count(problem)),
-        u_previous(problem.control_dim(), problem.horizon()) {
+        u_previous(problem.control_dim(), problem.horizon()),
+        best_u(problem.control_dim(), problem.horizon()),
+        best_x(problem.state_dim(), problem.horizon() + 1),
+        best_duals(problem) {
     if (options.initial_theta.size() > 0) {
       try {
         initial_duals.set_all(options.initial_theta);
@@ -110,6 +137,42 @@ class TronIlqrWorkspace {
     }
   }
 
+  /// Dual update theta <- softmax(log theta + g / eta) of every term at (x, u) (Algorithm 2,
+  /// line 6).
+  void update_duals(const ocp::Problem& problem, const ocp::StateTrajectory& x,
+                    const ocp::ControlTrajectory& u, double eta) {
+    const int T = problem.horizon();
+    for (int t = 0; t <= T; ++t) {
+      const bool terminal = t == T;
+      const ocp::Cost& cost = terminal ? problem.terminal_cost() : problem.stage_cost();
+      for (int i = 0; i < cost.num_max_terms(); ++i) {
+        const ocp::MaxTerm& term = cost.max_term(i);
+        auto gi = g.head(term.num_pieces());
+        if (terminal) {
+          term.values(t, x.col(t), u.col(0).head(0), gi);
+        } else {
+          term.values(t, x.col(t), u.col(t), gi);
+        }
+        core::dual_update(gi, eta, duals.log_theta(t, i));
+      }
+    }
+  }
+
+  /// Keeps (x, u), its objective J and the current duals as the best iterate when J is the
+  /// lowest true objective so far (up to rounding ties, where the later iterate wins).
+  void offer(int iteration, double J, const ocp::StateTrajectory& x,
+             const ocp::ControlTrajectory& u, const DualCheck& check) {
+    if (!std::isfinite(J)) return;
+    if (best_iteration >= 0 && J > lowest + kObjectiveTie * std::abs(lowest)) return;
+    lowest = best_iteration >= 0 ? std::min(lowest, J) : J;
+    best_iteration = iteration;
+    best_objective = J;
+    best_u = u;
+    best_x = x;
+    best_duals = duals;
+    best_check = check;
+  }
+
   ocp::DualWeights initial_duals;
   ocp::DualWeights duals;
   SmoothedObjective smoothed;
@@ -118,6 +181,14 @@ class TronIlqrWorkspace {
   LqCertificate certificate;
   Eigen::VectorXd g;
   ocp::ControlTrajectory u_previous;
+  // The best iterate of the current solve (best_iteration -1: none yet).
+  ocp::ControlTrajectory best_u;
+  ocp::StateTrajectory best_x;
+  ocp::DualWeights best_duals;
+  DualCheck best_check;
+  double best_objective = std::numeric_limits<double>::infinity();
+  double lowest = std::numeric_limits<double>::infinity();
+  int best_iteration = -1;
   double setup_time_s = 0.0;
 };
 
@@ -168,11 +239,17 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
   const bool certify = certifies();
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+  // The working iterate (u, x) lives in ws.u_previous's sibling buffers of the result; the
+  // best iterate is copied into the result at the end. The duals and u0 are copied first, so
+  // either may alias the result.
+  if (&duals_in != &ws.duals) ws.duals = duals_in;
+  ws.u_previous = u0;
+
   // Result storage (allocates only the first time a result is used).
   if (result.x.rows() != n || result.x.cols() != T + 1) result.x.resize(n, T + 1);
   if (result.u.rows() != m || result.u.cols() != T) result.u.resize(m, T);
   result.history.reserve(static_cast<std::size_t>(options_.max_iterations) + 1);
-  result.message.reserve(256);
+  result.message.reserve(512);
   result.certificate_note.reserve(128);
   result.history.clear();
   result.solver = "tron";
@@ -180,13 +257,15 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
   result.problem_size = problem_size(problem);
   result.lower_bound = result.gap = result.stationarity = result.complementarity = kNaN;
   result.max_violation = kNaN;
+  result.times = TimeBreakdown{};
 
-  if (&duals_in != &ws.duals) ws.duals = duals_in;
   ws.inner.reset_counters();
   ws.inner.reset_regularization();
+  ws.best_iteration = -1;
+  ws.best_objective = ws.lowest = std::numeric_limits<double>::infinity();
   ocp::ControlTrajectory& u = result.u;
   ocp::StateTrajectory& x = result.x;
-  u = u0;
+  u = ws.u_previous;
 
   // Row 0: the initial guess (and the bound of the initial duals).
   x.col(0) = problem.x0();
@@ -197,16 +276,16 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
                          core::IterationLogColumns{certify, false, false});
   double best_bound = -std::numeric_limits<double>::infinity();
   bool bound_ever_trivial = false;
-  auto relative_gap = [](double objective, double bound) {
-    return (objective - bound) / std::max(1.0, std::abs(objective));
-  };
 
   core::Status status = core::Status::kMaxIterations;
   char reason[240] = {0};
   int outer = 0;
   int inner_total = 0;
-  double eta = options_.eta_initial;
-  double eps = options_.inner_tolerance_initial;
+  // eta and the tolerances are in units of the cost scale sigma (tron_cost_scale()).
+  double eta_unit = options_.eta_initial;
+  double eps_unit = options_.inner_tolerance_initial;
+  double sigma = tron_cost_scale(options_, J);
+  double eta = sigma * eta_unit;
   double last_gradient = kNaN;
   DualCheck check;
 
@@ -224,8 +303,9 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
       if (check.lower_bound > best_bound) best_bound = check.lower_bound;
       if (!check.strictly_convex) bound_ever_trivial = true;
       r0.lower_bound = best_bound;
-      r0.gap = relative_gap(J, best_bound);
+      r0.gap = tron_relative_gap(J, best_bound, sigma);
     }
+    ws.offer(0, J, x, u, check);
     r0.time_s = seconds_since(start);
     result.history.push_back(r0);
     log.row(r0);
@@ -245,33 +325,21 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
         // 1. Minimise the smoothed objective, warm-started (Algorithm 2, line 5).
         ws.smoothed.set_eta(eta);
         core::Status inner_status = core::Status::kNotRun;
-        const int inner_iterations = ws.inner.minimize(u, x, eps, options_.max_inner_iterations,
+        const int inner_iterations = ws.inner.minimize(u, x, sigma * eps_unit,
+                                                       options_.max_inner_iterations,
                                                        &last_gradient, &inner_status);
         inner_total += inner_iterations;
         if (inner_status == core::Status::kNumericalError) {
           status = core::Status::kNumericalError;
           std::snprintf(reason, sizeof(reason),
                         "the inner iLQR met non-finite values at outer iteration %d; returning the "
-                        "last finite iterate",
+                        "best finite iterate",
                         outer);
           break;
         }
-        // 2. Dual update theta <- softmax(log theta + g / eta) (line 6).
+        // 2. Dual update (line 6).
         const Clock::time_point dual_start = Clock::now();
-        for (int t = 0; t <= T; ++t) {
-          const bool terminal = t == T;
-          const ocp::Cost& cost = terminal ? problem.terminal_cost() : problem.stage_cost();
-          for (int i = 0; i < cost.num_max_terms(); ++i) {
-            const ocp::MaxTerm& term = cost.max_term(i);
-            auto gi = ws.g.head(term.num_pieces());
-            if (terminal) {
-              term.values(t, x.col(t), u.col(0).head(0), gi);
-            } else {
-              term.values(t, x.col(t), u.col(t), gi);
-            }
-            core::dual_update(gi, eta, ws.duals.log_theta(t, i));
-          }
-        }
+        ws.update_duals(problem, x, u, eta);
         result.times.dual_update_s += seconds_since(dual_start);
         // 3. Stationarity with the new duals (= the weights at the inner solution) and, on
         //    convex linear problems, the lower bound they certify.
@@ -283,6 +351,8 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
           if (!check.strictly_convex) bound_ever_trivial = true;
         }
         J = ws.truth.total(x, u);
+        ws.offer(outer, J, x, u, check);
+        sigma = tron_cost_scale(options_, ws.best_objective);
         const double stationarity = std::max(check.gradient_norm, check.complementarity);
 
         core::IterationRecord r;
@@ -295,13 +365,15 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
         r.time_s = seconds_since(start);
         if (certify) {
           r.lower_bound = best_bound;
-          r.gap = relative_gap(J, best_bound);
+          r.gap = tron_relative_gap(ws.best_objective, best_bound, sigma);
         }
         if (result.history.size() < result.history.capacity()) result.history.push_back(r);
         log.row(r);
         if (!std::isfinite(J)) {
           status = core::Status::kNumericalError;
-          std::snprintf(reason, sizeof(reason), "the objective is not finite at iteration %d",
+          std::snprintf(reason, sizeof(reason),
+                        "the objective is not finite at iteration %d; returning the best finite "
+                        "iterate",
                         outer);
           break;
         }
@@ -321,46 +393,65 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
         // With a finite certificate the gap decides; otherwise the stationarity measure does.
         const bool certified = certify && std::isfinite(best_bound);
         if (!certified && options_.stationarity_tolerance > 0.0 &&
-            stationarity <= options_.stationarity_tolerance) {
+            stationarity <= options_.stationarity_tolerance * sigma) {
           status = core::Status::kConverged;
           std::snprintf(reason, sizeof(reason),
                         "stationarity %.3e <= %.1e (gradient %.3e, complementarity %.3e)",
-                        stationarity, options_.stationarity_tolerance, check.gradient_norm,
-                        check.complementarity);
+                        stationarity, options_.stationarity_tolerance * sigma,
+                        check.gradient_norm, check.complementarity);
           break;
         }
         if (outer == options_.max_iterations) break;
-        eta = std::max(options_.eta_min, options_.eta_decrease * eta);
-        eps = std::max(options_.inner_tolerance_min, options_.inner_tolerance_decrease * eps);
+        eta_unit = std::max(options_.eta_min, options_.eta_decrease * eta_unit);
+        eps_unit = std::max(options_.inner_tolerance_min,
+                            options_.inner_tolerance_decrease * eps_unit);
+        eta = sigma * eta_unit;
       }
       if (outer > options_.max_iterations) outer = options_.max_iterations;
       if (status == core::Status::kMaxIterations) {
         std::snprintf(reason, sizeof(reason),
                       "%d outer iterations done; stationarity %.3e, gap %.3e",
                       outer, std::max(check.gradient_norm, check.complementarity),
-                      certify ? relative_gap(J, best_bound) : kNaN);
+                      certify ? tron_relative_gap(ws.best_objective, best_bound, sigma) : kNaN);
       }
     }
   }
 
+  // Return the best iterate (the lowest true objective met; the initial guess when nothing
+  // improved on it). Without a finite one (the initial rollout overflowed) u0 and its rollout
+  // stay, with objective +inf.
+  const bool have_best = ws.best_iteration >= 0;
+  if (have_best && ws.best_iteration != outer) {
+    u = ws.best_u;
+    x = ws.best_x;
+  }
+  const DualCheck& final_check = have_best ? ws.best_check : check;
   const IlqrCounters& counters = ws.inner.counters();
   result.status = status;
   result.message.assign(reason);
+  if (have_best && ws.best_iteration != outer) {
+    char note[96];
+    std::snprintf(note, sizeof(note), "; returning iteration %d, the lowest objective",
+                  ws.best_iteration);
+    result.message.append(note);
+  }
   result.iterations = outer;
+  result.best_iteration = have_best ? ws.best_iteration : 0;
   result.inner_iterations = inner_total;
   result.line_search_steps = counters.line_search_steps;
   result.rejected_steps = counters.rejected_steps;
   result.times.derivatives_s = counters.times.derivatives_s;
   result.times.backward_pass_s = counters.times.backward_pass_s;
   result.times.line_search_s = counters.times.line_search_s;
-  result.objective = J;
-  result.duals = ws.duals;
+  result.objective = have_best ? ws.best_objective : J;
+  result.duals = have_best ? ws.best_duals : ws.duals;
   result.final_eta = eta;
-  result.stationarity = std::max(check.gradient_norm, check.complementarity);
-  result.complementarity = check.complementarity;
+  result.cost_scale = sigma;
+  result.stationarity = std::max(final_check.gradient_norm, final_check.complementarity);
+  result.complementarity = final_check.complementarity;
   if (certify) {
     result.lower_bound = best_bound;
-    result.gap = relative_gap(J, best_bound);
+    result.gap = tron_relative_gap(result.objective, best_bound, sigma);
     if (bound_ever_trivial && !std::isfinite(best_bound)) {
       result.certificate_note.assign(
           "no finite bound: the Lagrangian's LQ problem is not strictly convex in u (some Quu "

@@ -74,3 +74,28 @@ TEST(DiffDrive, CostDerivativesMatchCentralDifferences) {
 
 }  // namespace
 }  // namespace tron::experiments
+
+namespace tron::experiments {
+namespace {
+
+// The bar with the task's full settings (about a second): from the task's controls at
+// rest, a collision-free path (minimum clearance >= -1e-6, recomputed from the returned
+// states' own rollout) whose objective is at or below 32.55 (the local optimum of the authors'
+// route), below the iLQR baseline's.
+TEST(DiffDrive, TronMeetsTheClearanceAndObjectiveBar) {
+  const DiffDriveTask task;
+  const ocp::Problem problem = task.problem();
+  solvers::TronIlqr tron(problem, task.tron_options());
+  const solvers::TrajectoryResult r = tron.solve(task.initial_controls());
+  ASSERT_TRUE(r.usable()) << r.message;
+  EXPECT_NEAR(r.objective, problem.objective(r.u), 1e-12 * r.objective);
+  ocp::StateTrajectory x;
+  ASSERT_TRUE(problem.rollout(r.u, x));
+  EXPECT_GE(task.min_clearance(x), -1e-6) << r.brief_report();
+  EXPECT_LE(r.objective, 32.55) << r.brief_report();
+  solvers::Ilqr ilqr(problem, task.ilqr_options());
+  EXPECT_LT(r.objective, ilqr.solve(task.initial_controls()).objective);
+}
+
+}  // namespace
+}  // namespace tron::experiments

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "experiments/diffdrive.hpp"
@@ -45,8 +46,16 @@ void check_files(const std::string& dir,
     EXPECT_FALSE(r.history.empty());
     EXPECT_EQ(rows[k].solver, solvers[k]);
     EXPECT_EQ(rows[k].objective, r.objective);
-    // The history's last objective is the reported one.
-    EXPECT_NEAR(r.history.back().objective, r.objective, 1e-12 * std::max(1.0, r.objective));
+    // The reported objective is one of the history's (TRON: the lowest, its best iterate).
+    double lowest = INFINITY, nearest = INFINITY;
+    for (const core::IterationRecord& row : r.history) {
+      lowest = std::min(lowest, row.objective);
+      nearest = std::min(nearest, std::abs(row.objective - r.objective));
+    }
+    EXPECT_LE(nearest, 1e-12 * std::max(1.0, r.objective)) << task << "/" << solvers[k];
+    if (solvers[k].rfind("tron", 0) == 0) {
+      EXPECT_NEAR(r.objective, lowest, 1e-12 * std::max(1.0, r.objective)) << task << "/" << solvers[k];
+    }
   }
 }
 

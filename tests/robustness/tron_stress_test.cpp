@@ -85,12 +85,9 @@ INSTANTIATE_TEST_SUITE_P(Robustness, TinyEta, ::testing::Values(1e-6, 1e-9, 1e-1
 class TronScaledCosts : public ::testing::TestWithParam<double> {};
 
 // Scaling every weight by s scales the optimum by s: J(s)/s must agree across scales, from
-// zero controls. The certified gap is (J - bound) / max(1, |J|): absolute below |J| = 1, so a
-// problem whose optimum is ~1e-7 stops on the default gap_tolerance 1e-7 as soon as the
-// bound is within 1e-7 (4% off at s = 1e-8), and the inner gradient tolerances are absolute
-// too, and eta is in cost units (eta_min = 1e-6 is 100 times the costs at s = 1e-8). Such
-// problems need eta and the tolerances scaled with the costs (docs/robustness.md); down to
-// s = 1e-4 the defaults are enough.
+// zero controls, with the default options: eta, the inner and stationarity tolerances and the
+// gap's floor follow the cost scale min(1, |J|) (TronIlqrOptions::cost_scale), so the
+// problem whose optimum is ~1e-7 (s = 1e-8) is solved like the unscaled one.
 TEST_P(TronScaledCosts, OptimumScalesWithTheWeights) {
   const double scale = GetParam();
   auto build = [](double s) {
@@ -105,17 +102,7 @@ TEST_P(TronScaledCosts, OptimumScalesWithTheWeights) {
   };
   const ocp::Problem problem = build(scale);
   const ocp::Problem reference = build(1.0);
-  TronIlqrOptions options;
-  if (scale < 1e-6) {  // eta and every tolerance are in cost units: scale them with the costs
-    options.eta_initial *= scale;
-    options.eta_min *= scale;
-    options.gap_tolerance *= scale;
-    options.stationarity_tolerance *= scale;
-    options.inner_tolerance_initial *= scale;
-    options.inner_tolerance_min *= scale;
-    options.inner.gradient_tolerance *= scale;
-  }
-  TronIlqr solver(problem, options);
+  TronIlqr solver(problem);
   const TrajectoryResult r = solver.solve(Eigen::MatrixXd::Zero(1, 30));
   expect_consistent(problem, r);
   EXPECT_EQ(r.status, Status::kConverged) << r.message;

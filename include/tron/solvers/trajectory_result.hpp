@@ -75,6 +75,11 @@ struct TrajectoryResult {
   ProblemSize problem_size;
   /// The eta of the last outer iteration (TRON), else NaN.
   double final_eta = std::numeric_limits<double>::quiet_NaN();
+  /// TRON: the outer iteration whose iterate (x, u) is returned (0 = the initial guess): the
+  /// lowest true objective met. Other solvers: -1.
+  int best_iteration = -1;
+  /// TRON: the cost scale sigma at the end (TronIlqrOptions::cost_scale), else NaN.
+  double cost_scale = std::numeric_limits<double>::quiet_NaN();
   /// Maximum constraint violation (constrained solves), else NaN.
   double max_violation = std::numeric_limits<double>::quiet_NaN();
 

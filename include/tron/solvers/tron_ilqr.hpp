@@ -25,30 +25,40 @@ namespace tron::solvers {
 struct TronIlqrOptions {
   /// Outer iterations (dual updates). >= 1.
   int max_iterations = 300;
-  /// eta of the first outer iteration (finite, > 0).
+  /// eta of the first outer iteration (finite, > 0), in units of the cost scale (below).
   double eta_initial = 1.0;
   /// eta_{k+1} = max(eta_min, eta_decrease * eta_k); 1 keeps eta fixed (the paper's satellite,
   /// needle and robot tasks). In (0, 1].
   double eta_decrease = 0.5;
-  /// Floor of the eta schedule (finite, > 0, <= eta_initial).
+  /// Floor of the eta schedule (finite, > 0, <= eta_initial), in units of the cost scale.
   double eta_min = 1e-6;
+  /// The cost scale sigma: eta (initial and floor), the inner tolerances, the stationarity
+  /// tolerance and the floor of the gap's denominator are multiplied by it, so that a problem
+  /// whose costs are all multiplied by s is solved the same way. 0 (default) = automatic:
+  /// sigma = min(1, |J|) with J the lowest true objective met so far (the initial guess's at
+  /// the start; at least 1e-30), so eta and the tolerances are in absolute cost units on
+  /// problems whose objective stays >= 1, and relative to the objective below that. A positive
+  /// value fixes sigma (1 = every quantity in absolute cost units). Finite, >= 0.
+  double cost_scale = 0.0;
   /// Initial duals for every term (theta_1, ..., theta_K, entries > 0, normalised); empty =
   /// uniform 1/K. Every max-term of the problem must then have K pieces.
   Eigen::VectorXd initial_theta;
   /// Inner tolerance schedule eps_k = max(inner_tolerance_min, inner_tolerance_initial *
-  /// inner_tolerance_decrease^k) on the inf-norm of the smoothed gradient in u. Initial and min
-  /// finite and >= 0 (min <= initial); decrease in (0, 1].
+  /// inner_tolerance_decrease^k) on the inf-norm of the smoothed gradient in u, in units of the
+  /// cost scale. Initial and min finite and >= 0 (min <= initial); decrease in (0, 1].
   double inner_tolerance_initial = 1e-3;
   double inner_tolerance_decrease = 0.5;
   double inner_tolerance_min = 1e-10;
   /// Maximum inner iLQR iterations per outer iteration. >= 1.
   int max_inner_iterations = 50;
   /// Stop (kConverged) when the stationarity measure max(|grad_u (f + sum lambda g)|_inf,
-  /// sum lambda_j (max g - g_j)) is at most this (finite, >= 0; 0 disables). Used when no
-  /// finite certificate is available (otherwise the gap decides, which is the sharper test).
+  /// sum lambda_j (max g - g_j)) is at most this times the cost scale (finite, >= 0; 0
+  /// disables). Used when no finite certificate is available (otherwise the gap decides, which
+  /// is the sharper test).
   double stationarity_tolerance = 1e-9;
-  /// Stop (kConverged) when the certified relative gap (objective - lower_bound) /
-  /// max(1, |objective|) is at most this (convex linear problems; finite, >= 0; 0 disables).
+  /// Stop (kConverged) when the certified relative gap of the best iterate,
+  /// (objective - lower_bound) / max(|objective|, cost scale), is at most this (convex linear
+  /// problems; finite, >= 0; 0 disables).
   double gap_tolerance = 1e-7;
   /// Compute the certificate (one exact Riccati pass per outer iteration) when the problem is
   /// convex linear.
@@ -69,10 +79,24 @@ struct TronIlqrOptions {
   [[nodiscard]] std::string validate() const;
 };
 
+/// The cost scale sigma of `options` when the lowest true objective so far is
+/// `best_objective`: options.cost_scale when positive, else min(1, |best_objective|) clamped
+/// to [1e-30, 1] (1 when not finite).
+double tron_cost_scale(const TronIlqrOptions& options, double best_objective);
+/// (objective - lower_bound) / max(|objective|, cost_scale); 0 when the bound reaches the
+/// objective, NaN when either is NaN.
+double tron_relative_gap(double objective, double lower_bound, double cost_scale);
+
 class TronIlqrWorkspace;
 
 /// TRON-iLQR on a problem; the problem must outlive the solver. Construction allocates every
 /// buffer; solve(u0, result) on a result of an earlier solve allocates nothing.
+///
+/// The result is the best iterate: the outer iterate (the initial guess included) of lowest
+/// true objective, with the duals, stationarity and complementarity computed at it
+/// (`result.best_iteration` says which; `result.iterations` counts every outer iteration
+/// done). At a fixed eta the iterates need not decrease the true objective monotonically
+/// (state-only hinge costs can drift away from a good iterate), so the last one may be worse.
 ///
 /// Example:
 /// \code
