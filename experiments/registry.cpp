@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <ostream>
+#include <stdexcept>
 
 #include "experiments/lasso.hpp"
 #include "experiments/trajectory_runs.hpp"
@@ -13,6 +14,17 @@ namespace tron::experiments {
 
 bool RunOptions::wants(const std::string& solver) const {
   return solvers.empty() || std::find(solvers.begin(), solvers.end(), solver) != solvers.end();
+}
+
+bool RunOptions::stopped() const { return stop_requested && stop_requested(); }
+
+core::IterationCallback RunOptions::stop_callback() const {
+  if (!stop_requested) return {};
+  return [stop = stop_requested](const core::IterationRecord&) { return !stop(); };
+}
+
+core::Status RunOptions::run_status(core::Status status) const {
+  return status == core::Status::kUserStop && stopped() ? core::Status::kInterrupted : status;
 }
 
 const std::vector<Experiment>& experiments() {
@@ -36,10 +48,40 @@ const Experiment* find_experiment(std::string_view name) {
   return nullptr;
 }
 
+std::vector<const Experiment*> select_experiments(const std::string& name,
+                                                  const std::vector<std::string>& solvers) {
+  std::vector<const Experiment*> selected;
+  if (name == "all") {
+    for (const Experiment& e : experiments()) selected.push_back(&e);
+  } else if (const Experiment* e = find_experiment(name)) {
+    selected.push_back(e);
+  } else {
+    std::string known;
+    for (const Experiment& other : experiments()) known += other.name + ", ";
+    throw std::invalid_argument("unknown experiment '" + name + "' (known: " + known + "all)");
+  }
+  for (const std::string& solver : solvers) {
+    bool found = false;
+    std::string known;
+    for (const Experiment* e : selected) {
+      for (const std::string& s : e->solvers) {
+        found = found || s == solver;
+        if (known.find(s) == std::string::npos) known += (known.empty() ? "" : ", ") + s;
+      }
+    }
+    if (!found) {
+      throw std::invalid_argument("unknown solver '" + solver + "' for " + name + " (known: " +
+                                  known + ")");
+    }
+  }
+  return selected;
+}
+
 std::vector<SummaryRow> run_experiments(const std::vector<const Experiment*>& selected,
                                         const RunOptions& options) {
   std::vector<SummaryRow> rows;
   for (const Experiment* e : selected) {
+    if (options.stopped()) break;
     if (options.progress != nullptr) *options.progress << "== " << e->name << '\n';
     std::vector<SummaryRow> more = e->run(options);
     rows.insert(rows.end(), more.begin(), more.end());
