@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "ocp/models.hpp"
 #include "solvers/dense_convex_solver.hpp"
 #include "solvers/satellite_problem.hpp"
 #include "solvers/test_models.hpp"
@@ -25,19 +26,6 @@
 
 namespace tron::solvers {
 namespace {
-
-// xdot = (v cos h, v sin h, w).
-struct Unicycle {
-  template <class S>
-  void operator()(const Eigen::Matrix<S, 3, 1>& x, const Eigen::Matrix<S, 2, 1>& u,
-                  Eigen::Matrix<S, 3, 1>& xdot) const {
-    using std::cos;
-    using std::sin;
-    xdot[0] = u[0] * cos(x[2]);
-    xdot[1] = u[0] * sin(x[2]);
-    xdot[2] = u[1];
-  }
-};
 
 // rho max(0, clearance - |p - c|): a hinge on the state alone.
 struct Disc {
@@ -65,8 +53,24 @@ ocp::Problem unicycle_around_a_disc(int T) {
   ocp::Cost terminal;
   terminal.set_smooth(std::move(arrival));
   return ocp::Problem(T, Eigen::Vector3d::Zero(),
-                      ocp::make_continuous_dynamics<3, 2>(Unicycle(), 0.1, ocp::Integrator::kRk4),
+                      ocp::make_continuous_dynamics<3, 2>(ocp::test_models::UnicycleOde(), 0.1,
+                                                         ocp::Integrator::kRk4),
                       std::move(stage), std::move(terminal));
+}
+
+// Its start (straight at 0.5 m/s, through the disc) and the example's fixed eta = 0.1.
+ocp::ControlTrajectory straight_ahead(int T) {
+  ocp::ControlTrajectory u0 = ocp::ControlTrajectory::Zero(2, T);
+  u0.row(0).setConstant(0.5);
+  return u0;
+}
+
+TronIlqrOptions fixed_eta(int max_iterations) {
+  TronIlqrOptions options;
+  options.max_iterations = max_iterations;
+  options.eta_initial = 0.1;
+  options.eta_decrease = 1.0;
+  return options;
 }
 
 // At a fixed eta the outer iterates of this problem do not decrease the true objective
@@ -75,13 +79,8 @@ ocp::Problem unicycle_around_a_disc(int T) {
 TEST(TronOuterLoop, ReturnsTheBestTrueObjectiveIterate) {
   const int T = 60;
   const ocp::Problem problem = unicycle_around_a_disc(T);
-  ocp::ControlTrajectory u0 = ocp::ControlTrajectory::Zero(2, T);
-  u0.row(0).setConstant(0.5);
-  TronIlqrOptions options;
-  options.max_iterations = 100;
-  options.eta_initial = 0.1;
-  options.eta_decrease = 1.0;
-  TronIlqr tron(problem, options);
+  const ocp::ControlTrajectory u0 = straight_ahead(T);
+  TronIlqr tron(problem, fixed_eta(100));
   const TrajectoryResult r = tron.solve(u0);
   ASSERT_TRUE(r.usable()) << r.message;
   ASSERT_EQ(r.history.size(), static_cast<std::size_t>(r.iterations) + 1);
@@ -113,13 +112,8 @@ TEST(TronOuterLoop, ReturnsTheBestTrueObjectiveIterate) {
 TEST(TronOuterLoop, NeverReturnsWorseThanTheInitialGuess) {
   const int T = 60;
   const ocp::Problem problem = unicycle_around_a_disc(T);
-  ocp::ControlTrajectory u0 = ocp::ControlTrajectory::Zero(2, T);
-  u0.row(0).setConstant(0.5);
-  TronIlqrOptions options;
-  options.max_iterations = 8;
-  options.eta_initial = 0.1;
-  options.eta_decrease = 1.0;
-  TronIlqr tron(problem, options);
+  ocp::ControlTrajectory u0 = straight_ahead(T);
+  TronIlqr tron(problem, fixed_eta(8));
   for (int k = 0; k < 3; ++k) {
     const TrajectoryResult r = tron.solve(u0);
     EXPECT_LE(r.objective, r.initial_objective);
