@@ -6,7 +6,10 @@
 // < 5 ms (docs/benchmarks.md).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "experiments/diffdrive.hpp"
 #include "experiments/needle.hpp"
@@ -19,24 +22,36 @@ namespace {
 
 using namespace tron;
 
+// The reported objective must be the returned controls' (recomputed by an independent
+// rollout); a mismatch fails the benchmark instead of printing a wrong label.
+bool consistent(const ocp::Problem& problem, const solvers::TrajectoryResult& r,
+                benchmark::State& state) {
+  const double recomputed = problem.objective(r.u);
+  if (std::abs(recomputed - r.objective) <= 1e-9 * std::max(1.0, std::abs(recomputed))) {
+    return true;
+  }
+  char text[128];
+  std::snprintf(text, sizeof(text), "reported objective %.10g != recomputed %.10g", r.objective,
+                recomputed);
+  state.SkipWithError(text);
+  return false;
+}
+
 template <class Task>
 void tron_task(benchmark::State& state) {
   const Task task;
   const ocp::Problem problem = task.problem();
   solvers::TronIlqr solver(problem, task.tron_options());
   const ocp::ControlTrajectory u0 = task.initial_controls();
-  double objective = 0.0;
-  int iterations = 0, inner = 0;
+  solvers::TrajectoryResult r;
   for (auto _ : state) {
-    const solvers::TrajectoryResult r = solver.solve(u0);
-    objective = problem.objective(r.u);
-    iterations = r.iterations;
-    inner = r.inner_iterations;
-    benchmark::DoNotOptimize(objective);
+    solver.solve(u0, r);
+    benchmark::DoNotOptimize(r.objective);
   }
-  char label[96];
-  std::snprintf(label, sizeof(label), "objective %.8g, %d outer / %d inner", objective,
-                iterations, inner);
+  if (!consistent(problem, r, state)) return;
+  char label[128];
+  std::snprintf(label, sizeof(label), "objective %.8g, %d outer / %d inner, %s", r.objective,
+                r.iterations, r.inner_iterations, std::string(core::to_string(r.status)).c_str());
   state.SetLabel(label);
 }
 
