@@ -22,6 +22,11 @@ namespace {
 
 using namespace tron;
 
+// benchmark::DoNotOptimize(double&) of this Google Benchmark (1.7.1, GCC) takes a "+m,r"
+// operand and writes garbage back into a double lvalue (a stack address, 6.95e-310, or 0 was
+// read back as the objective); the const overload is an input operand only.
+void keep(const double& value) { benchmark::DoNotOptimize(value); }
+
 // The reported objective must be the returned controls' (recomputed by an independent
 // rollout); a mismatch fails the benchmark instead of printing a wrong label.
 bool consistent(const ocp::Problem& problem, const solvers::TrajectoryResult& r,
@@ -46,7 +51,7 @@ void tron_task(benchmark::State& state) {
   solvers::TrajectoryResult r;
   for (auto _ : state) {
     solver.solve(u0, r);
-    benchmark::DoNotOptimize(r.objective);
+    keep(r.objective);
   }
   if (!consistent(problem, r, state)) return;
   char label[128];
@@ -64,7 +69,7 @@ void ilqr_task(benchmark::State& state) {
   double objective = 0.0;
   for (auto _ : state) {
     objective = solver.solve(u0).objective;
-    benchmark::DoNotOptimize(objective);
+    keep(objective);
   }
   char label[64];
   std::snprintf(label, sizeof(label), "objective %.8g", objective);
@@ -80,7 +85,7 @@ void admm_task(benchmark::State& state) {
   double objective = 0.0;
   for (auto _ : state) {
     objective = solver.solve(u0).objective;
-    benchmark::DoNotOptimize(objective);
+    keep(objective);
   }
   char label[64];
   std::snprintf(label, sizeof(label), "objective %.8g", objective);
