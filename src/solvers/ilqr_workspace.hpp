@@ -623,7 +623,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   bool gains(int t, double mu_value, double rcond) {
     Quu_reg_ = Quu_;
     Quu_reg_.diagonal().array() += mu_value;
-    if (problem_.has_control_bounds()) box_k_ = k_[t];  // the box QP's warm start
+    // The box QP starts from k = 0 (u_t itself, feasible). Warm starts from the previous
+    // iteration's k_t were tried: on the thrust-limited satellite's LQ part they ended a cold
+    // solve with the regularisation at its maximum, far from the optimum.
+    if (problem_.has_control_bounds()) box_k_.setZero();
     llt_.compute(Quu_reg_);
     if (llt_.info() != Eigen::Success) return false;
     if (rcond > 0.0) {
@@ -679,9 +682,9 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
 
   // Control bounds (Tassa, Mansard & Todorov 2014): k_t solves the box QP
   //   min 0.5 k'(Quu + mu I)k + Qu'k  s.t.  u_min - u_t <= k <= u_max - u_t
-  // by projected Newton, warm-started from the previous iteration's k_t (saved in box_k_ by
-  // gains()); K_t = -H_ff^-1 Qux on the free rows and 0 on the clamped ones. Called only when
-  // the unconstrained step leaves the box. False when H_ff is not positive definite.
+  // by projected Newton from k = 0 (set in box_k_ by gains()); K_t = -H_ff^-1 Qux on the free
+  // rows and 0 on the clamped ones. Called only when the unconstrained step leaves the box.
+  // False when H_ff is not positive definite.
   bool box_gains(int t) {
     const auto u_t = u_linearized_->col(t);
     box_lo_ = problem_.control_min() - u_t;
