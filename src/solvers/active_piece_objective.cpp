@@ -27,28 +27,6 @@ double ActivePieceObjective::value(int t,
   return total;
 }
 
-double ActivePieceObjective::derivatives(int t,
-                                         const Eigen::Ref<const Eigen::VectorXd>& x,
-                                         const Eigen::Ref<const Eigen::VectorXd>& u,
-                                         Eigen::Ref<Eigen::VectorXd> lx,
-                                         Eigen::Ref<Eigen::VectorXd> lu,
-                                         Eigen::Ref<Eigen::MatrixXd> lxx,
-                                         Eigen::Ref<Eigen::MatrixXd> lux,
-                                         Eigen::Ref<Eigen::MatrixXd> luu) {
-  return evaluate(t, x, u, lx, lu, lxx, lux, luu, true);
-}
-
-double ActivePieceObjective::gradient(int t,
-                                      const Eigen::Ref<const Eigen::VectorXd>& x,
-                                      const Eigen::Ref<const Eigen::VectorXd>& u,
-                                      Eigen::Ref<Eigen::VectorXd> lx,
-                                      Eigen::Ref<Eigen::VectorXd> lu,
-                                      Eigen::Ref<Eigen::MatrixXd> lxx,
-                                      Eigen::Ref<Eigen::MatrixXd> lux,
-                                      Eigen::Ref<Eigen::MatrixXd> luu) {
-  return evaluate(t, x, u, lx, lu, lxx, lux, luu, false);
-}
-
 double ActivePieceObjective::evaluate(int t,
                                       const Eigen::Ref<const Eigen::VectorXd>& x,
                                       const Eigen::Ref<const Eigen::VectorXd>& u,

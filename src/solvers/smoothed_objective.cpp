@@ -106,28 +106,6 @@ double SmoothedObjective::value(int t,
   return total;
 }
 
-double SmoothedObjective::derivatives(int t,
-                                      const Eigen::Ref<const Eigen::VectorXd>& x,
-                                      const Eigen::Ref<const Eigen::VectorXd>& u,
-                                      Eigen::Ref<Eigen::VectorXd> lx,
-                                      Eigen::Ref<Eigen::VectorXd> lu,
-                                      Eigen::Ref<Eigen::MatrixXd> lxx,
-                                      Eigen::Ref<Eigen::MatrixXd> lux,
-                                      Eigen::Ref<Eigen::MatrixXd> luu) {
-  return evaluate(t, x, u, lx, lu, lxx, lux, luu, true);
-}
-
-double SmoothedObjective::gradient(int t,
-                                   const Eigen::Ref<const Eigen::VectorXd>& x,
-                                   const Eigen::Ref<const Eigen::VectorXd>& u,
-                                   Eigen::Ref<Eigen::VectorXd> lx,
-                                   Eigen::Ref<Eigen::VectorXd> lu,
-                                   Eigen::Ref<Eigen::MatrixXd> lxx,
-                                   Eigen::Ref<Eigen::MatrixXd> lux,
-                                   Eigen::Ref<Eigen::MatrixXd> luu) {
-  return evaluate(t, x, u, lx, lu, lxx, lux, luu, false);
-}
-
 double SmoothedObjective::evaluate(int t,
                                    const Eigen::Ref<const Eigen::VectorXd>& x,
                                    const Eigen::Ref<const Eigen::VectorXd>& u,

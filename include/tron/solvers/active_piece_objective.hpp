@@ -16,7 +16,7 @@ namespace tron::solvers {
 /// True non-smooth objective of a problem, differentiated piecewise (active pieces). value() is
 /// exact and is what every solver reports as `objective`. The problem must outlive this object.
 /// Allocates only in its constructor.
-class ActivePieceObjective final : public StageObjective {
+class ActivePieceObjective final : public StageObjectiveWithGradient {
  public:
   explicit ActivePieceObjective(const ocp::Problem& problem);
 
@@ -24,30 +24,11 @@ class ActivePieceObjective final : public StageObjective {
                const Eigen::Ref<const Eigen::VectorXd>& x,
                const Eigen::Ref<const Eigen::VectorXd>& u) override;
 
-  double derivatives(int t,
-                     const Eigen::Ref<const Eigen::VectorXd>& x,
-                     const Eigen::Ref<const Eigen::VectorXd>& u,
-                     Eigen::Ref<Eigen::VectorXd> lx,
-                     Eigen::Ref<Eigen::VectorXd> lu,
-                     Eigen::Ref<Eigen::MatrixXd> lxx,
-                     Eigen::Ref<Eigen::MatrixXd> lux,
-                     Eigen::Ref<Eigen::MatrixXd> luu) override;
-
-  double gradient(int t,
-                  const Eigen::Ref<const Eigen::VectorXd>& x,
-                  const Eigen::Ref<const Eigen::VectorXd>& u,
-                  Eigen::Ref<Eigen::VectorXd> lx,
-                  Eigen::Ref<Eigen::VectorXd> lu,
-                  Eigen::Ref<Eigen::MatrixXd> lxx,
-                  Eigen::Ref<Eigen::MatrixXd> lux,
-                  Eigen::Ref<Eigen::MatrixXd> luu) override;
-
   /// True objective of a whole trajectory (x: n x (T+1), u: m x T); no allocation.
   double total(const ocp::StateTrajectory& x, const ocp::ControlTrajectory& u);
 
  private:
-  // derivatives() (hessians = true) and gradient() (false: no second derivatives of the
-  // max-terms).
+  // No second derivatives of the max-terms when `hessians` is false.
   double evaluate(int t,
                   const Eigen::Ref<const Eigen::VectorXd>& x,
                   const Eigen::Ref<const Eigen::VectorXd>& u,
@@ -56,7 +37,7 @@ class ActivePieceObjective final : public StageObjective {
                   Eigen::Ref<Eigen::MatrixXd> lxx,
                   Eigen::Ref<Eigen::MatrixXd> lux,
                   Eigen::Ref<Eigen::MatrixXd> luu,
-                  bool hessians);
+                  bool hessians) override;
 
   const ocp::Problem* problem_;
   detail::TermTable table_;

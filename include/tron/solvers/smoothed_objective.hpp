@@ -19,7 +19,7 @@ namespace tron::solvers {
 /// The smoothed objective L_eta(., theta) of a problem for given duals. The problem and the
 /// duals are referenced (not owned) and must outlive this object; the duals may change between
 /// calls (TRON updates them in place). Allocates only in its constructor.
-class SmoothedObjective final : public StageObjective {
+class SmoothedObjective final : public StageObjectiveWithGradient {
  public:
   /// `duals` must be sized for `problem`; eta > 0.
   SmoothedObjective(const ocp::Problem& problem, const ocp::DualWeights& duals, double eta);
@@ -32,27 +32,8 @@ class SmoothedObjective final : public StageObjective {
                const Eigen::Ref<const Eigen::VectorXd>& x,
                const Eigen::Ref<const Eigen::VectorXd>& u) override;
 
-  double derivatives(int t,
-                     const Eigen::Ref<const Eigen::VectorXd>& x,
-                     const Eigen::Ref<const Eigen::VectorXd>& u,
-                     Eigen::Ref<Eigen::VectorXd> lx,
-                     Eigen::Ref<Eigen::VectorXd> lu,
-                     Eigen::Ref<Eigen::MatrixXd> lxx,
-                     Eigen::Ref<Eigen::MatrixXd> lux,
-                     Eigen::Ref<Eigen::MatrixXd> luu) override;
-
-  double gradient(int t,
-                  const Eigen::Ref<const Eigen::VectorXd>& x,
-                  const Eigen::Ref<const Eigen::VectorXd>& u,
-                  Eigen::Ref<Eigen::VectorXd> lx,
-                  Eigen::Ref<Eigen::VectorXd> lu,
-                  Eigen::Ref<Eigen::MatrixXd> lxx,
-                  Eigen::Ref<Eigen::MatrixXd> lux,
-                  Eigen::Ref<Eigen::MatrixXd> luu) override;
-
  private:
-  // derivatives() (hessians = true) and gradient() (false: no second derivatives of the
-  // max-terms).
+  // No second derivatives of the max-terms when `hessians` is false.
   double evaluate(int t,
                   const Eigen::Ref<const Eigen::VectorXd>& x,
                   const Eigen::Ref<const Eigen::VectorXd>& u,
@@ -61,7 +42,7 @@ class SmoothedObjective final : public StageObjective {
                   Eigen::Ref<Eigen::MatrixXd> lxx,
                   Eigen::Ref<Eigen::MatrixXd> lux,
                   Eigen::Ref<Eigen::MatrixXd> luu,
-                  bool hessians);
+                  bool hessians) override;
 
   const ocp::Problem* problem_;
   detail::TermTable table_;

@@ -44,4 +44,44 @@ class StageObjective {
   }
 };
 
+/// A StageObjective whose derivatives() and gradient() are one function, evaluate(), with
+/// `hessians` true for derivatives() and false for gradient() (which may then leave lxx, lux,
+/// luu as they are after zeroing, or add only what is free).
+class StageObjectiveWithGradient : public StageObjective {
+ public:
+  double derivatives(int t,
+                     const Eigen::Ref<const Eigen::VectorXd>& x,
+                     const Eigen::Ref<const Eigen::VectorXd>& u,
+                     Eigen::Ref<Eigen::VectorXd> lx,
+                     Eigen::Ref<Eigen::VectorXd> lu,
+                     Eigen::Ref<Eigen::MatrixXd> lxx,
+                     Eigen::Ref<Eigen::MatrixXd> lux,
+                     Eigen::Ref<Eigen::MatrixXd> luu) final {
+    return evaluate(t, x, u, lx, lu, lxx, lux, luu, true);
+  }
+
+  double gradient(int t,
+                  const Eigen::Ref<const Eigen::VectorXd>& x,
+                  const Eigen::Ref<const Eigen::VectorXd>& u,
+                  Eigen::Ref<Eigen::VectorXd> lx,
+                  Eigen::Ref<Eigen::VectorXd> lu,
+                  Eigen::Ref<Eigen::MatrixXd> lxx,
+                  Eigen::Ref<Eigen::MatrixXd> lux,
+                  Eigen::Ref<Eigen::MatrixXd> luu) final {
+    return evaluate(t, x, u, lx, lu, lxx, lux, luu, false);
+  }
+
+ protected:
+  /// derivatives() (hessians = true) or gradient() (false).
+  virtual double evaluate(int t,
+                          const Eigen::Ref<const Eigen::VectorXd>& x,
+                          const Eigen::Ref<const Eigen::VectorXd>& u,
+                          Eigen::Ref<Eigen::VectorXd> lx,
+                          Eigen::Ref<Eigen::VectorXd> lu,
+                          Eigen::Ref<Eigen::MatrixXd> lxx,
+                          Eigen::Ref<Eigen::MatrixXd> lux,
+                          Eigen::Ref<Eigen::MatrixXd> luu,
+                          bool hessians) = 0;
+};
+
 }  // namespace tron::solvers
