@@ -38,6 +38,8 @@ const std::vector<Experiment>& experiments() {
        {"tron", "tron_paper", "ilqr", "admm"}, &run_needle},
       {"satellite", "satellite rendezvous (Fig. 5): TRON, iLQR, ADMM",
        {"tron", "tron_paper", "ilqr", "admm"}, &run_satellite},
+      {"satellite-limited", "satellite with thrust limits |u_i| <= 5e-3: TRON, iLQR, ADMM",
+       {"tron", "tron_paper", "ilqr", "admm"}, &run_satellite_limited},
       {"diffdrive-hard", "diff drive with the obstacles as hard constraints: augmented Lagrangian",
        {"tron", "ilqr", "tron_penalty"}, &run_diffdrive_hard},
   };

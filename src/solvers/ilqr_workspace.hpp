@@ -20,6 +20,7 @@
 #include "tron/core/status.hpp"
 #include "tron/ocp/problem.hpp"
 #include "tron/solvers/active_piece_objective.hpp"
+#include "tron/solvers/box_qp.hpp"
 #include "tron/solvers/ilqr.hpp"
 #include "tron/solvers/stage_objective.hpp"
 
@@ -173,7 +174,12 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         Bt_(m_, n_),
         Qxu_(n_, m_),
         Kt_(n_, m_),
-        linear_(problem.dynamics().is_linear()) {
+        linear_(problem.dynamics().is_linear()),
+        box_qp_(m_),
+        box_lo_(m_),
+        box_hi_(m_),
+        box_k_(m_),
+        box_rhs_(m_, n_) {
     if (linear_) {
       // x+ = A x + B u + c with A, B, c the same for every t (Dynamics::is_linear()).
       const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n_), u0 = Eigen::VectorXd::Zero(m_);
@@ -204,6 +210,8 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     const Clock::time_point start = Clock::now();
     IlqrRun out;
     if (x.rows() != n_ || x.cols() != T_ + 1) x.resize(n_, T_ + 1);
+    if (problem_.has_control_bounds()) problem_.project_controls(u);  // start inside the box
+    u_linearized_ = &u;  // the iterate (updated in place) the adjoint and box QPs refer to
 
     // One pass: rollout, objective and derivatives (the objective is the sum of the values
     // the derivative calls return).
@@ -489,6 +497,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
                      const ocp::StateTrajectory& x,
                      bool hessians = true) {
     const Clock::time_point start = Clock::now();
+    u_linearized_ = &u;
     const Pass pass = hessians ? Pass::kDerivatives : Pass::kGradient;
     for (int t = 0; t <= T_; ++t) evaluate_step(objective, pass, d_, t, x, u);
     const double gnorm = adjoint(d_, hessians);
@@ -534,7 +543,11 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       if (hessians) {
         finite = finite && d.lxx[t].allFinite() && d.lux[t].allFinite() && d.luu[t].allFinite();
       }
-      if (finite) gnorm = std::max(gnorm, grad_u_.cwiseAbs().maxCoeff());
+      if (finite) {
+        gnorm = std::max(gnorm, problem_.has_control_bounds()
+                                    ? projected_norm(u_linearized_->col(t))
+                                    : grad_u_.cwiseAbs().maxCoeff());
+      }
       p_next_ = d.lx[t];
       p_next_.noalias() += At_ * p_;
       p_.swap(p_next_);
@@ -610,6 +623,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   bool gains(int t, double mu_value, double rcond) {
     Quu_reg_ = Quu_;
     Quu_reg_.diagonal().array() += mu_value;
+    // The box QP starts from k = 0 (u_t itself, feasible). Warm starts from the previous
+    // iteration's k_t were tried: on the thrust-limited satellite's LQ part they ended a cold
+    // solve with the regularisation at its maximum, far from the optimum.
+    if (problem_.has_control_bounds()) box_k_.setZero();
     llt_.compute(Quu_reg_);
     if (llt_.info() != Eigen::Success) return false;
     if (rcond > 0.0) {
@@ -631,6 +648,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       K = llt_.solve(Qux_);
       K *= -1.0;
     }
+    if (problem_.has_control_bounds() && !inside_box(t)) {
+      gains_minimise_ = false;
+      return box_gains(t);
+    }
     gains_minimise_ = mu_value == 0.0;
     return true;
   }
@@ -650,10 +671,65 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       Eigen::Map<VecU> u_t = ucol(u_trial_, t);
       u_t = ucol(u, t) + alpha * k_[t];
       u_t.noalias() += K_[t] * dx_;
+      if (problem_.has_control_bounds()) {
+        u_t = u_t.cwiseMax(problem_.control_min()).cwiseMin(problem_.control_max());
+      }
       J += evaluate_step(objective, pass, d_trial_, t, x_trial_, u_trial_);
       step(dynamics, t, x_trial_, u_trial_, x_trial_);
     }
     return J + evaluate_step(objective, pass, d_trial_, T_, x_trial_, u_trial_);
+  }
+
+  // Control bounds (Tassa, Mansard & Todorov 2014): k_t solves the box QP
+  //   min 0.5 k'(Quu + mu I)k + Qu'k  s.t.  u_min - u_t <= k <= u_max - u_t
+  // by projected Newton from k = 0 (set in box_k_ by gains()); K_t = -H_ff^-1 Qux on the free
+  // rows and 0 on the clamped ones. Called only when the unconstrained step leaves the box.
+  // False when H_ff is not positive definite.
+  bool box_gains(int t) {
+    const auto u_t = u_linearized_->col(t);
+    box_lo_ = problem_.control_min() - u_t;
+    box_hi_ = problem_.control_max() - u_t;
+    const BoxQpStatus status = box_qp_.solve(Quu_reg_, Qu_, box_lo_, box_hi_, box_k_);
+    if (status == BoxQpStatus::kNotPositiveDefinite) return false;
+    k_[t] = box_k_;
+    MatUX& K = K_[t];
+    if (!box_qp_.has_factor()) {
+      K.setZero();  // every component clamped
+      return box_k_.allFinite();
+    }
+    box_rhs_ = Qux_;
+    for (int i = 0; i < m_; ++i) {
+      if (!box_qp_.free_set()[i]) box_rhs_.row(i).setZero();
+    }
+    K = box_qp_.free_factor().solve(box_rhs_);
+    K *= -1.0;
+    return box_k_.allFinite();
+  }
+
+  // True when u_t + k_t (k_t the unconstrained minimiser of the step's model) lies in the box:
+  // then it solves the box QP too and the unconstrained gains stand.
+  bool inside_box(int t) const {
+    const auto u_t = u_linearized_->col(t);
+    const VecU& k = k_[t];
+    for (int i = 0; i < m_; ++i) {
+      const double v = u_t[i] + k[i];
+      if (!(v >= problem_.control_min()[i] && v <= problem_.control_max()[i])) return false;
+    }
+    return true;
+  }
+
+  // Inf-norm of the KKT residual of the box at u_t for the gradient grad_u_: a component at a
+  // bound whose gradient points out of the box counts 0.
+  double projected_norm(const Eigen::Ref<const Eigen::VectorXd>& u_t) const {
+    const Eigen::VectorXd& lo = problem_.control_min();
+    const Eigen::VectorXd& hi = problem_.control_max();
+    double norm = 0.0;
+    for (int i = 0; i < m_; ++i) {
+      const double g = grad_u_[i];
+      const bool held = (g > 0.0 && u_t[i] <= lo[i]) || (g < 0.0 && u_t[i] >= hi[i]);
+      if (!held) norm = std::max(norm, std::abs(g));
+    }
+    return norm;
   }
 
   // Records row `iteration`; false (with status set) when the callback asks to stop.
@@ -725,6 +801,11 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   bool gains_minimise_ = false;
   bool speculate_ = true;  // the last line search took the full step
   bool linear_;
+  // Control bounds.
+  BoxQp<Nu> box_qp_;
+  VecU box_lo_, box_hi_, box_k_;
+  MatUX box_rhs_;
+  const ocp::ControlTrajectory* u_linearized_ = nullptr;  // the iterate of run() / derivatives()
 };
 
 /// The workspace for the problem's sizes: fixed-size code for common (n, m), else dynamic.
