@@ -41,29 +41,10 @@ std::string AugmentedLagrangianOptions::validate() const {
                 violation_decrease, "must lie in (0, 1]");
   rules.require(infeasible_patience >= 1, "infeasible_patience", infeasible_patience,
                 "must be >= 1");
-  rules.require(std::isfinite(eta_initial) && eta_initial > 0.0, "eta_initial", eta_initial,
-                "must be finite and > 0");
-  rules.require(eta_decrease > 0.0 && eta_decrease <= 1.0, "eta_decrease", eta_decrease,
-                "must lie in (0, 1]");
-  rules.require(std::isfinite(eta_min) && eta_min > 0.0 && eta_min <= eta_initial, "eta_min",
-                eta_min, "must be finite, > 0 and <= eta_initial");
-  for (Eigen::Index j = 0; j < initial_theta.size(); ++j) {
-    const std::string field = "initial_theta[" + std::to_string(j) + "]";
-    rules.require(std::isfinite(initial_theta[j]) && initial_theta[j] > 0.0, field.c_str(),
-                  initial_theta[j], "must be finite and > 0");
-  }
-  rules.require(initial_theta.size() != 1, "initial_theta.size()",
-                static_cast<double>(initial_theta.size()), "must be 0 (uniform) or >= 2");
-  rules.require(detail::finite_nonnegative(inner_tolerance_initial), "inner_tolerance_initial",
-                inner_tolerance_initial, "must be finite and >= 0");
-  rules.require(inner_tolerance_decrease > 0.0 && inner_tolerance_decrease <= 1.0,
-                "inner_tolerance_decrease", inner_tolerance_decrease, "must lie in (0, 1]");
-  rules.require(detail::finite_nonnegative(inner_tolerance_min) &&
-                    inner_tolerance_min <= inner_tolerance_initial,
-                "inner_tolerance_min", inner_tolerance_min,
-                "must be finite, >= 0 and <= inner_tolerance_initial");
-  rules.require(max_inner_iterations >= 1, "max_inner_iterations", max_inner_iterations,
-                "must be >= 1");
+  detail::require_eta_schedule(rules, eta_initial, eta_decrease, eta_min);
+  detail::require_initial_theta(rules, initial_theta);
+  detail::require_inner_schedule(rules, inner_tolerance_initial, inner_tolerance_decrease,
+                                 inner_tolerance_min, max_inner_iterations);
   rules.require(time_limit_s > 0.0, "time_limit_s", time_limit_s, "must be > 0");
   rules.require(verbosity >= 0, "verbosity", verbosity, "must be >= 0");
   rules.append(validate_ilqr_options(inner, "AugmentedLagrangianOptions::inner."));

@@ -25,31 +25,12 @@ std::string validate_ilqr_options(const IlqrOptions& o, const std::string& prefi
 std::string TronIlqrOptions::validate() const {
   detail::OptionRules rules("TronIlqrOptions::");
   rules.require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
-  rules.require(std::isfinite(eta_initial) && eta_initial > 0.0, "eta_initial", eta_initial,
-                "must be finite and > 0");
-  rules.require(eta_decrease > 0.0 && eta_decrease <= 1.0, "eta_decrease", eta_decrease,
-                "must lie in (0, 1]");
-  rules.require(std::isfinite(eta_min) && eta_min > 0.0 && eta_min <= eta_initial, "eta_min",
-                eta_min, "must be finite, > 0 and <= eta_initial");
+  detail::require_eta_schedule(rules, eta_initial, eta_decrease, eta_min);
   rules.require(detail::finite_nonnegative(cost_scale), "cost_scale", cost_scale,
                 "must be finite and >= 0");
-  for (Eigen::Index j = 0; j < initial_theta.size(); ++j) {
-    const std::string field = "initial_theta[" + std::to_string(j) + "]";
-    rules.require(std::isfinite(initial_theta[j]) && initial_theta[j] > 0.0, field.c_str(),
-                  initial_theta[j], "must be finite and > 0");
-  }
-  rules.require(initial_theta.size() != 1, "initial_theta.size()",
-                static_cast<double>(initial_theta.size()), "must be 0 (uniform) or >= 2");
-  rules.require(detail::finite_nonnegative(inner_tolerance_initial), "inner_tolerance_initial",
-                inner_tolerance_initial, "must be finite and >= 0");
-  rules.require(inner_tolerance_decrease > 0.0 && inner_tolerance_decrease <= 1.0,
-                "inner_tolerance_decrease", inner_tolerance_decrease, "must lie in (0, 1]");
-  rules.require(detail::finite_nonnegative(inner_tolerance_min) &&
-                    inner_tolerance_min <= inner_tolerance_initial,
-                "inner_tolerance_min", inner_tolerance_min,
-                "must be finite, >= 0 and <= inner_tolerance_initial");
-  rules.require(max_inner_iterations >= 1, "max_inner_iterations", max_inner_iterations,
-                "must be >= 1");
+  detail::require_initial_theta(rules, initial_theta);
+  detail::require_inner_schedule(rules, inner_tolerance_initial, inner_tolerance_decrease,
+                                 inner_tolerance_min, max_inner_iterations);
   rules.require(detail::finite_nonnegative(stationarity_tolerance), "stationarity_tolerance",
                 stationarity_tolerance, "must be finite and >= 0");
   rules.require(detail::finite_nonnegative(gap_tolerance), "gap_tolerance", gap_tolerance,
