@@ -154,17 +154,6 @@ std::unique_ptr<Constraint> control_bounds(const Eigen::Ref<const Eigen::VectorX
 
 // ---- Constraints -----------------------------------------------------------------------------
 
-Constraints::Constraints(const Constraints& other) { *this = other; }
-
-Constraints& Constraints::operator=(const Constraints& other) {
-  if (this == &other) return *this;
-  stage_.clear();
-  terminal_.clear();
-  for (const StageEntry& e : other.stage_) stage_.push_back({e.constraint->clone(), e.first_step});
-  for (const auto& c : other.terminal_) terminal_.push_back(c->clone());
-  return *this;
-}
-
 Constraints& Constraints::add_stage(std::unique_ptr<Constraint> constraint, int first_step) {
   if (!constraint) throw std::invalid_argument("Constraints::add_stage: null constraint");
   if (constraint->dim() < 1) throw std::invalid_argument("Constraints::add_stage: dim() < 1");
@@ -172,7 +161,8 @@ Constraints& Constraints::add_stage(std::unique_ptr<Constraint> constraint, int 
     throw std::invalid_argument("Constraints::add_stage: first_step = " +
                                 std::to_string(first_step) + ": must be >= 0");
   }
-  stage_.push_back({std::move(constraint), first_step});
+  stage_.push_back(std::move(constraint));
+  first_steps_.push_back(first_step);
   return *this;
 }
 
@@ -184,16 +174,16 @@ Constraints& Constraints::add_terminal(std::unique_ptr<Constraint> constraint) {
 }
 
 const Constraint& Constraints::at(int t, int horizon, int i) const {
-  return t < horizon ? *stage_[i].constraint : *terminal_[i];
+  return t < horizon ? stage_[i] : terminal_[i];
 }
 
 bool Constraints::applies(int t, int horizon, int i) const {
-  return t >= horizon || t >= stage_[i].first_step;
+  return t >= horizon || t >= first_steps_[i];
 }
 
 int Constraints::max_dim() const {
   int p = 0;
-  for (const StageEntry& e : stage_) p = std::max(p, e.constraint->dim());
+  for (const auto& c : stage_) p = std::max(p, c->dim());
   for (const auto& c : terminal_) p = std::max(p, c->dim());
   return p;
 }
@@ -206,15 +196,15 @@ std::string Constraints::validate(const Problem& problem) const {
   };
   for (int i = 0; i < num_stage(); ++i) {
     const std::string prefix = "stage[" + std::to_string(i) + "]: ";
-    const std::string e = stage_[i].constraint->validate(problem.state_dim(), problem.control_dim());
+    const std::string e = stage_[i].validate(problem.state_dim(), problem.control_dim());
     if (!e.empty()) add(prefix + e);
-    if (stage_[i].first_step >= problem.horizon()) {
-      add(prefix + "first_step = " + std::to_string(stage_[i].first_step) +
+    if (first_steps_[i] >= problem.horizon()) {
+      add(prefix + "first_step = " + std::to_string(first_steps_[i]) +
           ": must be < T = " + std::to_string(problem.horizon()));
     }
   }
   for (int i = 0; i < num_terminal(); ++i) {
-    const std::string e = terminal_[i]->validate(problem.state_dim(), 0);
+    const std::string e = terminal_[i].validate(problem.state_dim(), 0);
     if (!e.empty()) add("terminal[" + std::to_string(i) + "]: " + e);
   }
   return lines;

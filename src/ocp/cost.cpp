@@ -30,9 +30,7 @@ Cost::Cost(const Cost& other) { *this = other; }
 Cost& Cost::operator=(const Cost& other) {
   if (this == &other) return *this;
   smooth_ = other.smooth_ ? other.smooth_->clone() : nullptr;
-  max_terms_.clear();
-  max_terms_.reserve(other.max_terms_.size());
-  for (const auto& term : other.max_terms_) max_terms_.push_back(term->clone());
+  max_terms_ = other.max_terms_;
   return *this;
 }
 
@@ -80,8 +78,8 @@ std::string Cost::validate(const std::string& name,
     const std::string why = smooth_->validate(state_dim, control_dim, last_step);
     if (!why.empty()) out += name + ".smooth: " + why + "\n";
   }
-  for (std::size_t i = 0; i < max_terms_.size(); ++i) {
-    const std::string why = max_terms_[i]->validate(state_dim, control_dim, last_step);
+  for (int i = 0; i < max_terms_.size(); ++i) {
+    const std::string why = max_terms_[i].validate(state_dim, control_dim, last_step);
     if (!why.empty()) out += name + ".max_term[" + std::to_string(i) + "]: " + why + "\n";
   }
   if (!out.empty()) out.pop_back();

@@ -146,6 +146,99 @@ void add_hessian_blocks(const autodiff::Dual2<Nx + Nu>& r,
   }
 }
 
+// The K outputs of f(t, x, u, out) at plain doubles (out starts at zero).
+template <int Nx, int Nu, int K, class F>
+Eigen::Matrix<double, K, 1> evaluate_values(const F& f,
+                                            int t,
+                                            const Eigen::Ref<const Eigen::VectorXd>& x,
+                                            const Eigen::Ref<const Eigen::VectorXd>& u) {
+  const Eigen::Matrix<double, Nx, 1> xs = to_fixed<Nx>(x);
+  Eigen::Matrix<double, Nu, 1> us;
+  if constexpr (Nu > 0) us = to_fixed<Nu>(u);
+  Eigen::Matrix<double, K, 1> out = Eigen::Matrix<double, K, 1>::Zero();
+  call_with_step(f, t, xs, std::as_const(us), out);
+  return out;
+}
+
+// The K outputs of f(t, x, u, out) as first-order duals over (x, u) (seed_first): output j
+// has value out[j].value() and gradient out[j].derivatives() (x entries first, then u). The
+// callers copy the gradients into their own Jacobian layout.
+template <int Nx, int Nu, int K, class F>
+Eigen::Matrix<autodiff::Dual<Nx + Nu>, K, 1> evaluate_first(
+    const F& f,
+    int t,
+    const Eigen::Ref<const Eigen::VectorXd>& x,
+    const Eigen::Ref<const Eigen::VectorXd>& u) {
+  using D = autodiff::Dual<Nx + Nu>;
+  Eigen::Matrix<D, Nx, 1> xs;
+  Eigen::Matrix<D, Nu, 1> us;
+  seed_first<Nx, Nu>(x, u, xs, us);
+  Eigen::Matrix<D, K, 1> out;
+  out.setConstant(D(0.0));
+  call_with_step(f, t, std::as_const(xs), std::as_const(us), out);
+  return out;
+}
+
+// Where copy_first_order puts the gradient of output j: column j of the Jacobians (max-term
+// pieces: gx is n x K) or row j (constraint rows, dynamics: cx is p x n).
+enum class GradientLayout { kColumns, kRows };
+
+// Copies evaluate_first's outputs: values v (K), x-gradients into dx and u-gradients into du
+// in the given layout; du is set to zero when Nu = 0 (rows of x alone).
+template <GradientLayout Layout, int Nx, int Nu, int K>
+void copy_first_order(const Eigen::Matrix<autodiff::Dual<Nx + Nu>, K, 1>& out,
+                      Eigen::Ref<Eigen::VectorXd> v,
+                      Eigen::Ref<Eigen::MatrixXd> dx,
+                      Eigen::Ref<Eigen::MatrixXd> du) {
+  auto entry = [](Eigen::Ref<Eigen::MatrixXd>& m, int output, int variable) -> double& {
+    return Layout == GradientLayout::kColumns ? m(variable, output) : m(output, variable);
+  };
+  TRON_ASSERT(v.size() == K);
+  for (int j = 0; j < K; ++j) {
+    v[j] = out[j].value();
+    for (int i = 0; i < Nx; ++i) entry(dx, j, i) = out[j].derivatives()[i];
+  }
+  if constexpr (Nu > 0) {
+    TRON_ASSERT((Layout == GradientLayout::kColumns ? du.rows() : du.cols()) == Nu);
+    for (int j = 0; j < K; ++j) {
+      for (int i = 0; i < Nu; ++i) entry(du, j, i) = out[j].derivatives()[Nx + i];
+    }
+  } else {
+    du.setZero();
+  }
+}
+
+// The K outputs of f(t, x, u, out) as second-order duals over (x, u) (seed_second).
+template <int Nx, int Nu, int K, class F>
+Eigen::Matrix<autodiff::Dual2<Nx + Nu>, K, 1> evaluate_second(
+    const F& f,
+    int t,
+    const Eigen::Ref<const Eigen::VectorXd>& x,
+    const Eigen::Ref<const Eigen::VectorXd>& u) {
+  using D2 = autodiff::Dual2<Nx + Nu>;
+  Eigen::Matrix<D2, Nx, 1> xs;
+  Eigen::Matrix<D2, Nu, 1> us;
+  seed_second<Nx, Nu>(x, u, xs, us);
+  Eigen::Matrix<D2, K, 1> out;
+  out.setConstant(D2(0.0));
+  call_with_step(f, t, std::as_const(xs), std::as_const(us), out);
+  return out;
+}
+
+// Adds sum_j w_j hess out_j (symmetrised) into the blocks lxx, lux, luu.
+template <int Nx, int Nu, int K>
+void add_weighted_hessian_blocks(const Eigen::Matrix<autodiff::Dual2<Nx + Nu>, K, 1>& out,
+                                 const Eigen::Ref<const Eigen::VectorXd>& w,
+                                 Eigen::Ref<Eigen::MatrixXd> lxx,
+                                 Eigen::Ref<Eigen::MatrixXd> lux,
+                                 Eigen::Ref<Eigen::MatrixXd> luu) {
+  using D = autodiff::Dual<Nx + Nu>;
+  TRON_ASSERT(w.size() == K);
+  autodiff::Dual2<Nx + Nu> weighted = out[0] * D(w[0]);
+  for (int j = 1; j < K; ++j) weighted += out[j] * D(w[j]);
+  add_hessian_blocks<Nx, Nu>(weighted, lxx, lux, luu);
+}
+
 // The message of validate() for a model of fixed sizes; Nu == 0 accepts any control size
 // (the model does not depend on u, e.g. a terminal cost or a state-only obstacle term).
 template <int Nx, int Nu>
@@ -205,11 +298,7 @@ class AutoDiffDynamics : public Dynamics {
             const Eigen::Ref<const Eigen::VectorXd>& x,
             const Eigen::Ref<const Eigen::VectorXd>& u,
             Eigen::Ref<Eigen::VectorXd> x_next) const override {
-    const Eigen::Matrix<double, Nx, 1> xs = detail::to_fixed<Nx>(x);
-    const Eigen::Matrix<double, Nu, 1> us = detail::to_fixed<Nu>(u);
-    Eigen::Matrix<double, Nx, 1> out = Eigen::Matrix<double, Nx, 1>::Zero();
-    detail::call_with_step(functor_, t, xs, us, out);
-    x_next = out;
+    x_next = detail::evaluate_values<Nx, Nu, Nx>(functor_, t, x, u);
   }
 
   void linearize(int t,
@@ -219,18 +308,8 @@ class AutoDiffDynamics : public Dynamics {
                  Eigen::Ref<Eigen::MatrixXd> fx,
                  Eigen::Ref<Eigen::MatrixXd> fu) const override {
     TRON_ASSERT(fx.rows() == Nx && fx.cols() == Nx && fu.rows() == Nx && fu.cols() == Nu);
-    Eigen::Matrix<Dual, Nx, 1> xs;
-    Eigen::Matrix<Dual, Nu, 1> us;
-    detail::seed_first<Nx, Nu>(x, u, xs, us);
-    Eigen::Matrix<Dual, Nx, 1> out;
-    out.setConstant(Dual(0.0));
-    detail::call_with_step(functor_, t, std::as_const(xs),
-                           std::as_const(us), out);
-    for (int i = 0; i < Nx; ++i) {
-      x_next[i] = out[i].value();
-      for (int j = 0; j < Nx; ++j) fx(i, j) = out[i].derivatives()[j];
-      for (int j = 0; j < Nu; ++j) fu(i, j) = out[i].derivatives()[Nx + j];
-    }
+    detail::copy_first_order<detail::GradientLayout::kRows, Nx, Nu, Nx>(
+        detail::evaluate_first<Nx, Nu, Nx>(functor_, t, x, u), x_next, fx, fu);
   }
 
   std::unique_ptr<Dynamics> clone() const override {
@@ -345,12 +424,7 @@ class AutoDiffMaxTerm : public MaxTerm {
               const Eigen::Ref<const Eigen::VectorXd>& u,
               Eigen::Ref<Eigen::VectorXd> g) const override {
     TRON_ASSERT(g.size() == K);
-    const Eigen::Matrix<double, Nx, 1> xs = detail::to_fixed<Nx>(x);
-    Eigen::Matrix<double, Nu, 1> us;
-    if constexpr (Nu > 0) us = detail::to_fixed<Nu>(u);
-    Eigen::Matrix<double, K, 1> out = Eigen::Matrix<double, K, 1>::Zero();
-    detail::call_with_step(functor_, t, xs, us, out);
-    g = out;
+    g = detail::evaluate_values<Nx, Nu, K>(functor_, t, x, u);
   }
 
   void jacobians(int t,
@@ -360,25 +434,8 @@ class AutoDiffMaxTerm : public MaxTerm {
                  Eigen::Ref<Eigen::MatrixXd> gx,
                  Eigen::Ref<Eigen::MatrixXd> gu) const override {
     TRON_ASSERT(g.size() == K && gx.rows() == Nx && gx.cols() == K && gu.cols() == K);
-    Eigen::Matrix<Dual, Nx, 1> xs;
-    Eigen::Matrix<Dual, Nu, 1> us;
-    detail::seed_first<Nx, Nu>(x, u, xs, us);
-    Eigen::Matrix<Dual, K, 1> out;
-    out.setConstant(Dual(0.0));
-    detail::call_with_step(functor_, t, std::as_const(xs),
-                           std::as_const(us), out);
-    for (int j = 0; j < K; ++j) {
-      g[j] = out[j].value();
-      for (int i = 0; i < Nx; ++i) gx(i, j) = out[j].derivatives()[i];
-    }
-    if constexpr (Nu > 0) {
-      TRON_ASSERT(gu.rows() == Nu);
-      for (int j = 0; j < K; ++j) {
-        for (int i = 0; i < Nu; ++i) gu(i, j) = out[j].derivatives()[Nx + i];
-      }
-    } else {
-      gu.setZero();
-    }
+    detail::copy_first_order<detail::GradientLayout::kColumns, Nx, Nu, K>(
+        detail::evaluate_first<Nx, Nu, K>(functor_, t, x, u), g, gx, gu);
   }
 
   void add_weighted_hessians(int t,
@@ -388,17 +445,8 @@ class AutoDiffMaxTerm : public MaxTerm {
                              Eigen::Ref<Eigen::MatrixXd> lxx,
                              Eigen::Ref<Eigen::MatrixXd> lux,
                              Eigen::Ref<Eigen::MatrixXd> luu) const override {
-    TRON_ASSERT(w.size() == K);
-    Eigen::Matrix<Dual2, Nx, 1> xs;
-    Eigen::Matrix<Dual2, Nu, 1> us;
-    detail::seed_second<Nx, Nu>(x, u, xs, us);
-    Eigen::Matrix<Dual2, K, 1> out;
-    out.setConstant(Dual2(0.0));
-    detail::call_with_step(functor_, t, std::as_const(xs),
-                           std::as_const(us), out);
-    Dual2 weighted = out[0] * Dual(w[0]);
-    for (int j = 1; j < K; ++j) weighted += out[j] * Dual(w[j]);
-    detail::add_hessian_blocks<Nx, Nu>(weighted, lxx, lux, luu);
+    detail::add_weighted_hessian_blocks<Nx, Nu, K>(
+        detail::evaluate_second<Nx, Nu, K>(functor_, t, x, u), w, lxx, lux, luu);
   }
 
   [[nodiscard]] std::string validate(int state_dim, int control_dim, int) const override {

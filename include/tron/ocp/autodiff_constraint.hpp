@@ -44,12 +44,7 @@ class AutoDiffConstraint : public Constraint {
               const Eigen::Ref<const Eigen::VectorXd>& u,
               Eigen::Ref<Eigen::VectorXd> c) const override {
     TRON_ASSERT(c.size() == P);
-    const Eigen::Matrix<double, Nx, 1> xs = detail::to_fixed<Nx>(x);
-    Eigen::Matrix<double, Nu, 1> us;
-    if constexpr (Nu > 0) us = detail::to_fixed<Nu>(u);
-    Eigen::Matrix<double, P, 1> out = Eigen::Matrix<double, P, 1>::Zero();
-    detail::call_with_step(functor_, t, xs, us, out);
-    c = out;
+    c = detail::evaluate_values<Nx, Nu, P>(functor_, t, x, u);
   }
 
   void jacobians(int t,
@@ -59,24 +54,8 @@ class AutoDiffConstraint : public Constraint {
                  Eigen::Ref<Eigen::MatrixXd> cx,
                  Eigen::Ref<Eigen::MatrixXd> cu) const override {
     TRON_ASSERT(c.size() == P && cx.rows() == P && cx.cols() == Nx && cu.rows() == P);
-    Eigen::Matrix<Dual, Nx, 1> xs;
-    Eigen::Matrix<Dual, Nu, 1> us;
-    detail::seed_first<Nx, Nu>(x, u, xs, us);
-    Eigen::Matrix<Dual, P, 1> out;
-    out.setConstant(Dual(0.0));
-    detail::call_with_step(functor_, t, std::as_const(xs), std::as_const(us), out);
-    for (int r = 0; r < P; ++r) {
-      c[r] = out[r].value();
-      for (int i = 0; i < Nx; ++i) cx(r, i) = out[r].derivatives()[i];
-    }
-    if constexpr (Nu > 0) {
-      TRON_ASSERT(cu.cols() == Nu);
-      for (int r = 0; r < P; ++r) {
-        for (int i = 0; i < Nu; ++i) cu(r, i) = out[r].derivatives()[Nx + i];
-      }
-    } else {
-      cu.setZero();
-    }
+    detail::copy_first_order<detail::GradientLayout::kRows, Nx, Nu, P>(
+        detail::evaluate_first<Nx, Nu, P>(functor_, t, x, u), c, cx, cu);
   }
 
   void add_weighted_hessians(int t,
@@ -86,16 +65,8 @@ class AutoDiffConstraint : public Constraint {
                              Eigen::Ref<Eigen::MatrixXd> lxx,
                              Eigen::Ref<Eigen::MatrixXd> lux,
                              Eigen::Ref<Eigen::MatrixXd> luu) const override {
-    TRON_ASSERT(w.size() == P);
-    Eigen::Matrix<Dual2, Nx, 1> xs;
-    Eigen::Matrix<Dual2, Nu, 1> us;
-    detail::seed_second<Nx, Nu>(x, u, xs, us);
-    Eigen::Matrix<Dual2, P, 1> out;
-    out.setConstant(Dual2(0.0));
-    detail::call_with_step(functor_, t, std::as_const(xs), std::as_const(us), out);
-    Dual2 weighted = out[0] * Dual(w[0]);
-    for (int r = 1; r < P; ++r) weighted += out[r] * Dual(w[r]);
-    detail::add_hessian_blocks<Nx, Nu>(weighted, lxx, lux, luu);
+    detail::add_weighted_hessian_blocks<Nx, Nu, P>(
+        detail::evaluate_second<Nx, Nu, P>(functor_, t, x, u), w, lxx, lux, luu);
   }
 
   [[nodiscard]] std::string validate(int state_dim, int control_dim) const override {

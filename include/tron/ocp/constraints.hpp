@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tron/ocp/cost.hpp"
+#include "tron/ocp/detail/clone_vector.hpp"
 #include "tron/ocp/problem.hpp"
 
 namespace tron::ocp {
@@ -130,8 +131,8 @@ std::unique_ptr<Constraint> control_bounds(const Eigen::Ref<const Eigen::VectorX
 class Constraints {
  public:
   Constraints() = default;
-  Constraints(const Constraints& other);
-  Constraints& operator=(const Constraints& other);
+  Constraints(const Constraints&) = default;
+  Constraints& operator=(const Constraints&) = default;
   Constraints(Constraints&&) noexcept = default;
   Constraints& operator=(Constraints&&) noexcept = default;
 
@@ -142,11 +143,11 @@ class Constraints {
   /// Adds a terminal constraint on x_T (u has size 0 there).
   Constraints& add_terminal(std::unique_ptr<Constraint> constraint);
 
-  int num_stage() const { return static_cast<int>(stage_.size()); }
-  int num_terminal() const { return static_cast<int>(terminal_.size()); }
-  const Constraint& stage(int i) const { return *stage_[i].constraint; }
-  int stage_first_step(int i) const { return stage_[i].first_step; }
-  const Constraint& terminal(int i) const { return *terminal_[i]; }
+  int num_stage() const { return stage_.size(); }
+  int num_terminal() const { return terminal_.size(); }
+  const Constraint& stage(int i) const { return stage_[i]; }
+  int stage_first_step(int i) const { return first_steps_[i]; }
+  const Constraint& terminal(int i) const { return terminal_[i]; }
   bool empty() const { return stage_.empty() && terminal_.empty(); }
 
   /// Number of constraints at step t (stage constraints for t < T, terminal ones for t = T).
@@ -167,12 +168,9 @@ class Constraints {
   double max_violation(const StateTrajectory& x, const ControlTrajectory& u) const;
 
  private:
-  struct StageEntry {
-    std::unique_ptr<Constraint> constraint;
-    int first_step = 0;
-  };
-  std::vector<StageEntry> stage_;
-  std::vector<std::unique_ptr<Constraint>> terminal_;
+  detail::CloneVector<Constraint> stage_;
+  std::vector<int> first_steps_;  ///< of stage_[i]
+  detail::CloneVector<Constraint> terminal_;
 };
 
 /// One value per (step, constraint, row) of a Constraints set for a horizon T: the layout of

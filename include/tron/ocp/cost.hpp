@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "tron/ocp/detail/clone_vector.hpp"
+
 namespace tron::ocp {
 
 /// The smooth part f_t(x, u) of a cost, with gradient and Hessian.
@@ -127,8 +129,8 @@ class Cost {
                                      int last_step) const;
 
   const SmoothCost* smooth() const { return smooth_.get(); }
-  int num_max_terms() const { return static_cast<int>(max_terms_.size()); }
-  const MaxTerm& max_term(int i) const { return *max_terms_[i]; }
+  int num_max_terms() const { return max_terms_.size(); }
+  const MaxTerm& max_term(int i) const { return max_terms_[i]; }
   /// Total number of pieces over all max-terms.
   int num_pieces() const;
   /// Largest K over the max-terms (0 when there are none).
@@ -136,7 +138,7 @@ class Cost {
 
  private:
   std::unique_ptr<SmoothCost> smooth_;
-  std::vector<std::unique_ptr<MaxTerm>> max_terms_;
+  detail::CloneVector<MaxTerm> max_terms_;
 };
 
 }  // namespace tron::ocp
