@@ -9,7 +9,9 @@
 #include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <utility>
 
+#include "tron/ocp/constraints.hpp"
 #include "tron/ocp/cost.hpp"
 #include "tron/ocp/dynamics.hpp"
 #include "tron/ocp/problem.hpp"
@@ -49,10 +51,16 @@ struct CostHolder {
 };
 
 /// tron.Problem: the C++ problem plus what a Python user wants next to it: a default initial
-/// guess and per-solver option overrides (the experiments' settings).
+/// guess and per-solver option overrides (the experiments' settings). `problem` and
+/// `constraints` are replaced, never changed in place (a solve in another thread keeps its own).
 struct ProblemHolder {
   virtual ~ProblemHolder() = default;
   std::shared_ptr<const ocp::Problem> problem;
+  /// Side constraints (null: none); tron.solve then runs the augmented Lagrangian.
+  std::shared_ptr<const ocp::Constraints> constraints;
+  /// Replaces `problem` by a copy with the box u_min <= u_t <= u_max (entries +-inf: no bound;
+  /// all unbounded: no bounds). The arguments are checked (check_control_box).
+  virtual void set_control_bounds(const Eigen::VectorXd& u_min, const Eigen::VectorXd& u_max);
   bool python = false;      ///< some part calls back into Python: solves keep the GIL
   Eigen::MatrixXd u0;       ///< m x T initial controls (zeros unless set)
   py::dict solver_options;  ///< {"tron": {...}, "ilqr": {...}} overrides used by tron.solve
@@ -72,6 +80,12 @@ void bind_run(py::module_& m);
 py::dict options_dict(const solvers::TronIlqrOptions& options);
 py::dict options_dict(const solvers::IlqrOptions& options);
 py::dict options_dict(const solvers::AdmmOptions& options);
+
+/// u_min and u_max (each None = unbounded on that side) as vectors of `m` entries; ValueError
+/// naming the argument on a wrong shape or dtype, a NaN, u_min[i] = +inf, u_max[i] = -inf, or
+/// an empty box u_min[i] > u_max[i].
+std::pair<Eigen::VectorXd, Eigen::VectorXd> check_control_box(py::handle u_min, py::handle u_max,
+                                                               Eigen::Index m);
 
 /// Builds a ProblemHolder from a C++ problem (no Python callbacks).
 std::shared_ptr<ProblemHolder> make_problem_holder(ocp::Problem problem, std::string name);

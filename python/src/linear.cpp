@@ -6,6 +6,7 @@
 // its JSON path (`stage.Q: ...`).
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <set>
 
 #include "arrays.hpp"
@@ -18,6 +19,35 @@ namespace {
 
 struct LinearProblemHolder final : ProblemHolder {
   io::LinearProblemSpec spec;
+
+  /// Builds problem and constraints from the spec (ValueError with the CLI's message when the
+  /// spec is invalid). Every constraint, the control bounds included, goes to the augmented
+  /// Lagrangian, as in `tron solve`; the problem carries the control bounds too.
+  void build() {
+    const std::string reason = spec.validate();
+    if (!reason.empty()) throw py::value_error(reason);
+    problem = std::make_shared<const ocp::Problem>(io::to_problem(spec));
+    constraints = spec.constraints.empty()
+                      ? nullptr
+                      : std::make_shared<const ocp::Constraints>(io::to_constraints(spec, true));
+  }
+
+  /// The bounds go into the spec (a side without a finite entry is left out), so that
+  /// to_json() and the solve see the same problem.
+  void set_control_bounds(const Eigen::VectorXd& u_min, const Eigen::VectorXd& u_max) override {
+    auto side = [](const Eigen::VectorXd& v) {
+      return v.array().isFinite().any() ? v : Eigen::VectorXd();
+    };
+    io::LinearProblemSpec previous = spec;
+    spec.constraints.u_min = side(u_min);
+    spec.constraints.u_max = side(u_max);
+    try {
+      build();
+    } catch (...) {
+      spec = std::move(previous);
+      throw;
+    }
+  }
 };
 
 // Arrays of any size (sizes are the spec's validate()'s job, for identical messages); the
@@ -83,14 +113,53 @@ std::vector<io::AffineMaxTermSpec> spec_max_terms(py::handle value, const std::s
   return terms;
 }
 
+// constraints=dict(u_min=, u_max=, x_min=, x_max=, linear=[dict(cx=, cu=, d=)]) as in the JSON
+// format; bounds may hold +-inf (no bound: null in the file), checked by the spec's validate().
+io::LinearConstraintsSpec spec_constraints(py::handle value) {
+  io::LinearConstraintsSpec out;
+  if (value.is_none()) return out;
+  if (!py::isinstance<py::dict>(value)) {
+    throw py::value_error("constraints: expected a dict with u_min, u_max, x_min, x_max, linear, got " +
+                          type_name(value));
+  }
+  const auto d = py::reinterpret_borrow<py::dict>(value);
+  check_keys(d, "constraints", {"u_min", "u_max", "x_min", "x_max", "linear"});
+  auto get = [&](const char* key) -> py::object {
+    return d.contains(key) ? py::object(d[key]) : py::object(py::none());
+  };
+  out.u_min = spec_vector(get("u_min"), "constraints.u_min");
+  out.u_max = spec_vector(get("u_max"), "constraints.u_max");
+  out.x_min = spec_vector(get("x_min"), "constraints.x_min");
+  out.x_max = spec_vector(get("x_max"), "constraints.x_max");
+  const py::object linear = get("linear");
+  if (linear.is_none()) return out;
+  if (!py::isinstance<py::sequence>(linear) || py::isinstance<py::str>(linear) || py::isinstance<py::dict>(linear)) {
+    throw py::value_error("constraints.linear: expected a list of dicts with cx, cu, d, got " + type_name(linear));
+  }
+  const auto rows = py::reinterpret_borrow<py::sequence>(linear);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const py::object row = rows[k];
+    const std::string path = join("constraints.linear", k);
+    if (!py::isinstance<py::dict>(row)) {
+      throw py::value_error(path + ": expected a dict with cx, cu, d, got " + type_name(row));
+    }
+    const auto r = py::reinterpret_borrow<py::dict>(row);
+    check_keys(r, path, {"cx", "cu", "d"});
+    if (!r.contains("d")) throw py::value_error(path + ".d: missing required field");
+    io::LinearConstraintRow spec_row;
+    if (r.contains("cx")) spec_row.cx = spec_vector(r["cx"], path + ".cx");
+    if (r.contains("cu")) spec_row.cu = spec_vector(r["cu"], path + ".cu");
+    spec_row.d = to_double(r["d"], path + ".d");
+    out.linear.push_back(std::move(spec_row));
+  }
+  return out;
+}
+
 std::shared_ptr<LinearProblemHolder> holder_from_spec(io::LinearProblemSpec spec, py::handle u0) {
-  const std::string reason = spec.validate();
-  if (!reason.empty()) throw py::value_error(reason);
   auto holder = std::make_shared<LinearProblemHolder>();
-  ocp::Problem problem = io::to_problem(spec);
-  holder->u0 = Eigen::MatrixXd::Zero(problem.control_dim(), problem.horizon());
-  holder->problem = std::make_shared<const ocp::Problem>(std::move(problem));
   holder->spec = std::move(spec);
+  holder->build();
+  holder->u0 = Eigen::MatrixXd::Zero(holder->problem->control_dim(), holder->problem->horizon());
   holder->name = "linear";
   if (!u0.is_none()) {
     holder->u0 = trajectory_from_numpy(u0, "u0", holder->problem->horizon(), holder->problem->control_dim());
@@ -103,6 +172,26 @@ py::object optional_array(const Eigen::MatrixXd& m) {
 }
 py::object optional_array(const Eigen::VectorXd& v) {
   return v.size() == 0 ? py::object(py::none()) : py::object(vector_to_numpy(v));
+}
+
+// Bounds as arrays (+-inf where the file has null), None where absent.
+py::object constraints_to_dict(const io::LinearConstraintsSpec& c) {
+  if (c.empty()) return py::none();
+  py::dict d;
+  d["u_min"] = optional_array(c.u_min);
+  d["u_max"] = optional_array(c.u_max);
+  d["x_min"] = optional_array(c.x_min);
+  d["x_max"] = optional_array(c.x_max);
+  py::list rows;
+  for (const auto& row : c.linear) {
+    py::dict r;
+    r["cx"] = optional_array(row.cx);
+    r["cu"] = optional_array(row.cu);
+    r["d"] = row.d;
+    rows.append(r);
+  }
+  d["linear"] = rows;
+  return d;
 }
 
 py::list max_terms_to_list(const std::vector<io::AffineMaxTermSpec>& terms, bool terminal) {
@@ -129,12 +218,15 @@ A problem of the linear format (the JSON format of `tron solve`, docs/problem-fo
 x_{t+1} = A x_t + B u_t + c, stage cost (x-x_ref)'Q(x-x_ref) + (u-u_ref)'R(u-u_ref)
 + l1_x'|x| + l1_u'|u| + sum_k max_j(ax_kj'x + au_kj'u + b_kj) (no factor 1/2), terminal cost
 terminal = dict(Q=, x_ref=, l1_x=, max_terms=) on x_T. max_terms is a list of max-terms, each a
-list of >= 2 pieces dict(ax=, au=, b=). Missing fields are zeros. Errors are ValueError with the
+list of >= 2 pieces dict(ax=, au=, b=). Missing fields are zeros. constraints = dict(u_min=,
+u_max=, x_min=, x_max=, linear=[dict(cx=, cu=, d=)]): u_min <= u_t <= u_max (t < T),
+x_min <= x_t <= x_max (t = 1..T), cx'x_t + cu'u_t <= d (t < T); bound entries +-inf for no bound;
+tron.solve then runs the augmented Lagrangian with the chosen solver inside, as `tron solve`. Errors are ValueError with the
 CLI's message, naming the field by its JSON path (e.g. 'stage.Q: expected 3 rows, got 2').)doc")
       .def(py::init([](py::handle A, py::handle B, py::handle x0, int horizon, py::handle c,
                        py::handle Q, py::handle R, py::handle x_ref, py::handle u_ref,
                        py::handle l1_x, py::handle l1_u, py::handle max_terms, py::handle terminal,
-                       py::handle u0) {
+                       py::handle constraints, py::handle u0) {
              io::LinearProblemSpec spec;
              spec.horizon = horizon;
              spec.x0 = to_vector(x0, "x0", kAnySize, false);
@@ -162,13 +254,15 @@ CLI's message, naming the field by its JSON path (e.g. 'stage.Q: expected 3 rows
                spec.terminal.l1_x = spec_vector(get("l1_x"), "terminal.l1_x");
                spec.terminal.max_terms = spec_max_terms(get("max_terms"), "terminal.max_terms", true);
              }
+             spec.constraints = spec_constraints(constraints);
              return holder_from_spec(std::move(spec), u0);
            }),
            py::arg("A"), py::arg("B"), py::arg("x0"), py::arg("horizon"), py::kw_only(),
            py::arg("c") = py::none(), py::arg("Q") = py::none(), py::arg("R") = py::none(),
            py::arg("x_ref") = py::none(), py::arg("u_ref") = py::none(), py::arg("l1_x") = py::none(),
            py::arg("l1_u") = py::none(), py::arg("max_terms") = py::none(),
-           py::arg("terminal") = py::none(), py::arg("u0") = py::none())
+           py::arg("terminal") = py::none(), py::arg("constraints") = py::none(),
+           py::arg("u0") = py::none())
       .def_static("from_json", [](py::object source) {
              std::string text;
              if (py::isinstance<py::str>(source)) {
@@ -208,7 +302,9 @@ CLI's message, naming the field by its JSON path (e.g. 'stage.Q: expected 3 rows
              d["l1_x"] = optional_array(p.spec.terminal.l1_x);
              d["max_terms"] = max_terms_to_list(p.spec.terminal.max_terms, true);
              return d;
-           }, "The terminal fields (None where absent), as in the JSON format.");
+           }, "The terminal fields (None where absent), as in the JSON format.")
+      .def_property_readonly("constraints", [](const LinearProblemHolder& p) { return constraints_to_dict(p.spec.constraints); },
+           "The constraints fields (None where absent; +-inf for null bound entries), or None without constraints.");
 }
 
 

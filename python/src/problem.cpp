@@ -4,6 +4,9 @@
 // per-solver option overrides tron.solve applies.
 #include <pybind11/stl.h>
 
+#include <cmath>
+#include <limits>
+
 #include "arrays.hpp"
 #include "callbacks.hpp"
 #include "holders.hpp"
@@ -18,10 +21,50 @@ std::shared_ptr<ProblemHolder> make_problem_holder(ocp::Problem problem, std::st
   return holder;
 }
 
+std::pair<Eigen::VectorXd, Eigen::VectorXd> check_control_box(py::handle u_min, py::handle u_max,
+                                                               Eigen::Index m) {
+  const double inf = std::numeric_limits<double>::infinity();
+  // +-inf are allowed (no bound on that side); NaN is refused below, by name and index.
+  Eigen::VectorXd lo = u_min.is_none() ? Eigen::VectorXd::Constant(m, -inf)
+                                       : to_vector(u_min, "u_min", m, false);
+  Eigen::VectorXd hi = u_max.is_none() ? Eigen::VectorXd::Constant(m, inf)
+                                       : to_vector(u_max, "u_max", m, false);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const std::string at = "[" + std::to_string(i) + "]";
+    if (std::isnan(lo[i])) throw py::value_error("u_min" + at + ": must not be NaN");
+    if (std::isnan(hi[i])) throw py::value_error("u_max" + at + ": must not be NaN");
+    if (lo[i] == inf) throw py::value_error("u_min" + at + ": must be < +inf");
+    if (hi[i] == -inf) throw py::value_error("u_max" + at + ": must be > -inf");
+    if (lo[i] > hi[i]) {
+      throw py::value_error("u_min" + at + " = " + std::string(py::str(py::float_(lo[i]))) +
+                            " > u_max" + at + " = " + std::string(py::str(py::float_(hi[i]))) +
+                            ": the box is empty (no control satisfies both bounds)");
+    }
+  }
+  return {std::move(lo), std::move(hi)};
+}
+
+void ProblemHolder::set_control_bounds(const Eigen::VectorXd& u_min, const Eigen::VectorXd& u_max) {
+  auto copy = std::make_shared<ocp::Problem>(*problem);
+  copy->set_control_bounds(u_min, u_max);
+  problem = std::move(copy);
+}
+
 namespace {
 
 void set_u0(ProblemHolder& p, py::handle u0) {
   p.u0 = trajectory_from_numpy(u0, "u0", p.problem->horizon(), p.problem->control_dim());
+}
+
+void set_bounds(ProblemHolder& p, py::handle u_min, py::handle u_max) {
+  const auto box = check_control_box(u_min, u_max, p.problem->control_dim());
+  p.set_control_bounds(box.first, box.second);
+}
+
+py::object control_bounds(const ProblemHolder& p) {
+  if (!p.problem->has_control_bounds()) return py::none();
+  return py::make_tuple(vector_to_numpy(p.problem->control_min()),
+                        vector_to_numpy(p.problem->control_max()));
 }
 
 }  // namespace
@@ -33,10 +76,12 @@ x_{t+1} = F_t(x_t, u_t), x_0 = x0, with each cost a smooth part plus max-terms.
 
 Problem(horizon, x0, dynamics, stage_cost, terminal_cost=None, u0=None, name="")
   dynamics: tron.Dynamics; stage_cost, terminal_cost: tron.Cost (terminal costs see u of shape
-  (0,)); u0: (T, m) default initial controls for tron.solve (zeros if None).)doc")
+  (0,)); u0: (T, m) default initial controls for tron.solve (zeros if None); u_min, u_max:
+  control bounds u_min <= u_t <= u_max (m,) at every step, entries +-inf for no bound, None
+  for no bound on that side (see set_control_bounds).)doc")
       .def(py::init([](int horizon, py::handle x0, std::shared_ptr<DynamicsHolder> dynamics,
                        std::shared_ptr<CostHolder> stage, std::shared_ptr<CostHolder> terminal,
-                       py::handle u0, std::string name) {
+                       py::handle u0, std::string name, py::handle u_min, py::handle u_max) {
              if (!dynamics) throw py::type_error("dynamics: expected a tron.Dynamics, got None");
              if (horizon < 1) throw py::value_error("horizon: must be >= 1, got " + std::to_string(horizon));
              const Eigen::VectorXd x0v = to_vector(x0, "x0", dynamics->model->state_dim());
@@ -49,10 +94,12 @@ Problem(horizon, x0, dynamics, stage_cost, terminal_cost=None, u0=None, name="")
              holder->python = dynamics->python || (stage && stage->python) ||
                               (terminal && terminal->python);
              if (!u0.is_none()) set_u0(*holder, u0);
+             if (!u_min.is_none() || !u_max.is_none()) set_bounds(*holder, u_min, u_max);
              return holder;
            }),
            py::arg("horizon"), py::arg("x0"), py::arg("dynamics"), py::arg("stage_cost") = nullptr,
-           py::arg("terminal_cost") = nullptr, py::arg("u0") = py::none(), py::arg("name") = "")
+           py::arg("terminal_cost") = nullptr, py::arg("u0") = py::none(), py::arg("name") = "",
+           py::kw_only(), py::arg("u_min") = py::none(), py::arg("u_max") = py::none())
       .def_property_readonly("horizon", [](const ProblemHolder& p) { return p.problem->horizon(); })
       .def_property_readonly("state_dim", [](const ProblemHolder& p) { return p.problem->state_dim(); })
       .def_property_readonly("control_dim", [](const ProblemHolder& p) { return p.problem->control_dim(); })
@@ -64,6 +111,20 @@ Problem(horizon, x0, dynamics, stage_cost, terminal_cost=None, u0=None, name="")
                              "True when a part of the problem calls back into Python.")
       .def_readwrite("solver_options", &ProblemHolder::solver_options,
                      "Per-solver option overrides applied by tron.solve, e.g. {'tron': {'eta_initial': 0.1}}.")
+      .def("set_control_bounds", &set_bounds, py::arg("u_min") = py::none(),
+           py::arg("u_max") = py::none(), R"doc(
+Bounds u_min <= u_t <= u_max (arrays of shape (m,)) on the controls of every step, kept exactly
+by every solver (a box-constrained QP in the backward pass, feasible iterates, initial controls
+projected onto the box). Entries may be -inf / +inf (no bound); None leaves that side unbounded;
+u_min[i] == u_max[i] fixes a component; with no finite entry the bounds are removed. A wrong
+shape, a NaN, u_min[i] = +inf, u_max[i] = -inf or u_min[i] > u_max[i] (an empty box) raises
+ValueError naming the argument.)doc")
+      .def("clear_control_bounds", [](ProblemHolder& p) { set_bounds(p, py::none(), py::none()); },
+           "Removes the control bounds.")
+      .def_property_readonly("control_bounds", &control_bounds,
+                             "(u_min, u_max) as arrays (m,), or None when the controls are unbounded.")
+      .def_property_readonly("has_constraints", [](const ProblemHolder& p) { return p.constraints != nullptr; },
+                             "True when the problem has side constraints (solved by the augmented Lagrangian).")
       .def("is_convex_linear", [](const ProblemHolder& p) { return p.problem->is_convex_linear(); })
       .def("rollout", [](const ProblemHolder& p, py::handle u) {
              const Eigen::MatrixXd uc = trajectory_from_numpy(u, "u", p.problem->horizon(), p.problem->control_dim());

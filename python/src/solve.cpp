@@ -21,6 +21,7 @@
 #include "tron/solvers/trajectory_result.hpp"
 #include "tron/io/result_json.hpp"
 #include "tron/solvers/admm.hpp"
+#include "tron/solvers/augmented_lagrangian.hpp"
 #include "tron/solvers/tron_ilqr.hpp"
 
 namespace tron::python {
@@ -183,10 +184,11 @@ OptionField<Options> inner_field(const std::string& solver) {
           [](const Options& o) -> py::object { return options_to_dict(ilqr_numeric_fields(), o.inner); }};
 }
 
-OptionTable<solvers::TronIlqrOptions> tron_fields(SolveExtras* extras) {
-  using O = solvers::TronIlqrOptions;
-  OptionTable<O> table = {
-      int_field("max_iterations", &O::max_iterations),
+/// TRON's schedule: eta, initial_theta, the inner tolerance and iterations (the same fields in
+/// TronIlqrOptions and AugmentedLagrangianOptions), appended to `table`.
+template <typename O>
+void add_schedule_fields(OptionTable<O>& table) {
+  OptionTable<O> schedule = {
       double_field("eta_initial", &O::eta_initial),
       double_field("eta_decrease", &O::eta_decrease),
       double_field("eta_min", &O::eta_min),
@@ -202,19 +204,30 @@ OptionTable<solvers::TronIlqrOptions> tron_fields(SolveExtras* extras) {
       double_field("inner_tolerance_decrease", &O::inner_tolerance_decrease),
       double_field("inner_tolerance_min", &O::inner_tolerance_min),
       int_field("max_inner_iterations", &O::max_inner_iterations),
+  };
+  table.insert(table.end(), schedule.begin(), schedule.end());
+}
+
+OptionTable<solvers::TronIlqrOptions> tron_fields(SolveExtras* extras) {
+  using O = solvers::TronIlqrOptions;
+  OptionTable<O> table = {int_field("max_iterations", &O::max_iterations)};
+  add_schedule_fields(table);
+  table.insert(table.end(), {
       double_field("stationarity_tolerance", &O::stationarity_tolerance),
       double_field("gap_tolerance", &O::gap_tolerance),
       bool_field("certify", &O::certify),
       double_field("time_limit_s", &O::time_limit_s),
       inner_field<O>("tron"),
-  };
+  });
   add_reporting_fields(table, extras);
   return table;
 }
 
-OptionTable<solvers::AdmmOptions> admm_fields(SolveExtras* extras) {
+/// The fields of AdmmOptions except log and callback (shared with the augmented Lagrangian's
+/// `admm`).
+OptionTable<solvers::AdmmOptions> admm_numeric_fields() {
   using O = solvers::AdmmOptions;
-  OptionTable<O> table = {
+  return {
       int_field("max_iterations", &O::max_iterations),
       double_field("rho", &O::rho),
       int_field("max_inner_iterations", &O::max_inner_iterations),
@@ -227,6 +240,41 @@ OptionTable<solvers::AdmmOptions> admm_fields(SolveExtras* extras) {
       double_field("time_limit_s", &O::time_limit_s),
       inner_field<O>("admm"),
   };
+}
+
+OptionTable<solvers::AdmmOptions> admm_fields(SolveExtras* extras) {
+  auto table = admm_numeric_fields();
+  add_reporting_fields(table, extras);
+  return table;
+}
+
+/// Problems with constraints: AugmentedLagrangianOptions (the inner method is the `solver`).
+OptionTable<solvers::AugmentedLagrangianOptions> constrained_fields(SolveExtras* extras,
+                                                                   const std::string& solver) {
+  using O = solvers::AugmentedLagrangianOptions;
+  OptionTable<O> table = {
+      int_field("max_iterations", &O::max_iterations),
+      double_field("constraint_tolerance", &O::constraint_tolerance),
+      double_field("stationarity_tolerance", &O::stationarity_tolerance),
+      double_field("penalty_initial", &O::penalty_initial),
+      double_field("penalty_increase", &O::penalty_increase),
+      double_field("penalty_max", &O::penalty_max),
+      double_field("violation_decrease", &O::violation_decrease),
+      int_field("infeasible_patience", &O::infeasible_patience),
+      bool_field("constraint_hessians", &O::constraint_hessians),
+  };
+  add_schedule_fields(table);
+  table.insert(table.end(), {
+      double_field("time_limit_s", &O::time_limit_s),
+      inner_field<O>(solver),
+      {"admm",
+       [solver](O& o, py::handle v, const std::string& w) {
+         if (!py::isinstance<py::dict>(v)) throw py::type_error(w + ": expected a dict of AdmmOptions fields");
+         apply_options(admm_numeric_fields(), o.admm, py::reinterpret_borrow<py::dict>(v),
+                       "solve(solver='" + solver + "') option 'admm'");
+       },
+       [](const O& o) -> py::object { return options_to_dict(admm_numeric_fields(), o.admm); }},
+  });
   add_reporting_fields(table, extras);
   return table;
 }
@@ -252,7 +300,52 @@ struct PyResult {
   solvers::TrajectoryResult result;
   py::object x, u;
   py::list history;
+  /// Problems with constraints: {"stage": [t][i] -> (rows,), "terminal": [i] -> (rows,)}.
+  py::object multipliers = py::none();
 };
+
+/// The final multipliers in the layout of `tron solve --out` (stage entries at steps where a
+/// constraint does not apply are 0).
+py::dict multipliers_to_dict(const ocp::Constraints& constraints,
+                             const ocp::ConstraintValues& multipliers) {
+  const int T = multipliers.horizon();
+  py::list stage;
+  for (int t = 0; t < T; ++t) {
+    py::list step;
+    for (int i = 0; i < constraints.num_stage(); ++i) step.append(vector_to_numpy(multipliers.at(t, i)));
+    stage.append(step);
+  }
+  py::list terminal;
+  for (int i = 0; i < constraints.num_terminal(); ++i) terminal.append(vector_to_numpy(multipliers.at(T, i)));
+  py::dict d;
+  d["stage"] = stage;
+  d["terminal"] = terminal;
+  return d;
+}
+
+/// What the result file adds to the standard fields: the multipliers (if any), as
+/// `tron solve --out` writes them.
+io::ResultJsonExtras result_extras(const PyResult& r) {
+  io::ResultJsonExtras extras;
+  if (!r.multipliers.is_none()) {
+    const py::module_ json = py::module_::import("json");
+    const py::object to_list = py::module_::import("numpy").attr("ndarray").attr("tolist");
+    py::list stage, terminal;
+    for (auto step : r.multipliers["stage"]) {
+      py::list rows;
+      for (auto row : step) rows.append(to_list(row));
+      stage.append(rows);
+    }
+    for (auto row : r.multipliers["terminal"]) terminal.append(to_list(row));
+    py::dict m;
+    m["stage"] = stage;
+    m["terminal"] = terminal;
+    py::dict doc;
+    doc["multipliers"] = m;
+    extras.json_object = json.attr("dumps")(doc).cast<std::string>();
+  }
+  return extras;
+}
 
 py::object duals_or_none(const solvers::TrajectoryResult& r) {
   if (r.duals.flat().size() == 0 && r.duals.horizon() == 0) return py::none();
@@ -292,12 +385,19 @@ Options with_reporting(Options options, const SolveExtras& extras) {
 std::shared_ptr<PyResult> solve(const ProblemHolder& problem, const std::string& solver,
                                 py::handle u0_arg, py::handle duals_arg, py::kwargs kwargs) {
   check_solver(solver);
-  const ocp::Problem& p = *problem.problem;
+  // Owned for the solve: another thread may replace the holder's problem meanwhile.
+  const std::shared_ptr<const ocp::Problem> held = problem.problem;
+  const std::shared_ptr<const ocp::Constraints> constraints = problem.constraints;
+  const ocp::Problem& p = *held;
   const Eigen::MatrixXd u0 =
       u0_arg.is_none() ? problem.u0 : trajectory_from_numpy(u0_arg, "u0", p.horizon(), p.control_dim());
   const ocp::DualWeights* duals = nullptr;
   if (!duals_arg.is_none()) {
     if (solver != "tron") throw py::type_error("duals: only solver='tron' takes initial duals");
+    if (constraints) {
+      throw py::type_error("duals: not for problems with constraints (the augmented Lagrangian "
+                           "starts from initial_theta)");
+    }
     duals = &duals_arg.cast<const ocp::DualWeights&>();
   }
 
@@ -306,6 +406,22 @@ std::shared_ptr<PyResult> solve(const ProblemHolder& problem, const std::string&
   // (the log and callback adaptors take it when they call Python).
   const bool release_gil = !problem.python;
   solvers::TrajectoryResult result;
+  if (constraints) {
+    auto options = with_reporting(build_options(constrained_fields(&extras, solver), problem, solver, kwargs), extras);
+    options.method = solver == "tron"   ? solvers::AugmentedLagrangianInner::kTron
+                     : solver == "ilqr" ? solvers::AugmentedLagrangianInner::kIlqr
+                                        : solvers::AugmentedLagrangianInner::kAdmm;
+    std::optional<ocp::ConstraintValues> multipliers;
+    result = call_cpp(release_gil, {&extras.log}, [&] {
+      solvers::AugmentedLagrangian al(p, *constraints, std::move(options));
+      solvers::TrajectoryResult r = al.solve(u0);
+      multipliers = al.multipliers();
+      return r;
+    });
+    auto out = make_result(std::move(result));
+    out->multipliers = multipliers_to_dict(*constraints, *multipliers);
+    return out;
+  }
   if (solver == "tron") {
     auto options = with_reporting(build_options(tron_fields(&extras), problem, solver, kwargs), extras);
     result = call_cpp(release_gil, {&extras.log}, [&] {
@@ -328,8 +444,11 @@ std::shared_ptr<PyResult> solve(const ProblemHolder& problem, const std::string&
   return make_result(std::move(result));
 }
 
-py::dict default_options(const std::string& solver) {
+py::dict default_options(const std::string& solver, bool constrained) {
   check_solver(solver);
+  if (constrained) {
+    return options_to_dict(constrained_fields(nullptr, solver), solvers::AugmentedLagrangianOptions{});
+  }
   if (solver == "tron") return options_to_dict(tron_fields(nullptr), solvers::TronIlqrOptions{});
   if (solver == "admm") return options_to_dict(admm_fields(nullptr), solvers::AdmmOptions{});
   return options_to_dict(ilqr_fields(nullptr), solvers::IlqrOptions{});
@@ -412,11 +531,16 @@ status (a word such as 'converged'), message, counts, times, history and TRON's 
            })
       .def_property_readonly("duals", [](const PyResult& r) { return duals_or_none(r.result); },
                              "TRON's final DualWeights (None for other solvers).")
+      .def_readonly("multipliers", &PyResult::multipliers,
+                    "Problems with constraints: the final multipliers {'stage': [t][i] -> (rows,), "
+                    "'terminal': [i] -> (rows,)} (lambda >= 0 for inequalities) as in `tron solve "
+                    "--out`; None otherwise.")
       .def_property_readonly("usable", [](const PyResult& r) { return r.result.usable(); })
-      .def("to_json", [](const PyResult& r) { return io::result_to_json(r.result); },
+      .def("to_json", [](const PyResult& r) { return io::result_to_json(r.result, result_extras(r)); },
            "The result as the JSON text `tron solve --out` writes.")
       .def("write_json", [](const PyResult& r, py::object path) {
-             io::write_result_json(py::str(py::module_::import("os").attr("fspath")(path)), r.result);
+             io::write_result_json(py::str(py::module_::import("os").attr("fspath")(path)), r.result,
+                                   result_extras(r));
            }, py::arg("path"), "Writes to_json() to a file atomically, as `tron solve --out` does.")
       .def("brief_report", [](const PyResult& r) { return r.result.brief_report(); },
            "One line: solver, status, iterations, initial and final objective, time.")
@@ -433,9 +557,14 @@ Options are keyword arguments named as the C++ Options fields (see tron.default_
 problem.solver_options[solver] supplies defaults first. Unknown names raise TypeError, invalid
 values ValueError. log=True prints the iteration log to sys.stdout (or pass a file-like object);
 callback(record: dict) returning False stops the solve. Exceptions raised in Python callbacks
-stop the solve and are re-raised here.)doc");
-  m.def("default_options", &default_options, py::arg("solver") = "tron",
-        "The default options of a solver as a dict (C++ field names).");
+stop the solve and are re-raised here. Control bounds set on the problem are kept by every
+solver. A problem with constraints (problem.has_constraints, e.g. a LinearProblem with
+constraints=) is solved by the augmented Lagrangian with `solver` inside, as `tron solve` does:
+its options are then the fields of AugmentedLagrangianOptions (tron.default_options(solver,
+constrained=True)), and Result.multipliers holds the final multipliers.)doc");
+  m.def("default_options", &default_options, py::arg("solver") = "tron", py::arg("constrained") = false,
+        "The default options of a solver as a dict (C++ field names); constrained=True: those of "
+        "the augmented Lagrangian (problems with constraints).");
   m.attr("solvers") = py::cast(solver_names());
 }
 

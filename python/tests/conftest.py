@@ -59,3 +59,39 @@ def condensed(A, B, x0, T):
         for s in range(t + 1):
             Gamma[t * n:(t + 1) * n, s * m:(s + 1) * m] = np.linalg.matrix_power(A, t - s) @ B
     return Phi @ x0, Gamma
+
+
+def condensed_quadratic(A, B, x0, Q, R, QT, T):
+    """J(u) = sum_{t<T} x_t'Q x_t + u_t'R u_t + x_T'QT x_T (no factor 1/2) on the stacked
+    controls u = (u_0, ..., u_{T-1}) (x_0 = x0 is fixed: its stage term is a constant): the
+    value and gradient functions, the Hessian and the condensed map x = c + Gamma u."""
+    n, _ = B.shape
+    c, Gamma = condensed(A, B, x0, T)
+    W = np.kron(np.eye(T), Q)
+    W[-n:, -n:] = QT
+    Rb = np.kron(np.eye(T), R)
+    const = x0 @ Q @ x0
+
+    def value(u):
+        x = c + Gamma @ u
+        return x @ W @ x + u @ Rb @ u + const
+
+    def grad(u):
+        return 2.0 * Gamma.T @ (W @ (c + Gamma @ u)) + 2.0 * Rb @ u
+
+    return value, grad, 2.0 * (Gamma.T @ W @ Gamma + Rb), c, Gamma
+
+
+def accelerated_proximal_gradient(grad, H, prox, iterations=20000):
+    """min of a smooth convex quadratic (gradient `grad`, Hessian H) plus a simple term by FISTA
+    from u = 0: prox(v, step) is the proximal map of the simple term (soft thresholding for L1,
+    clipping for a box)."""
+    L = np.linalg.eigvalsh(H).max()
+    u = np.zeros(H.shape[0])
+    y, t = u.copy(), 1.0
+    for _ in range(iterations):
+        u_next = prox(y - grad(y) / L, 1.0 / L)
+        t_next = 0.5 * (1.0 + np.sqrt(1.0 + 4.0 * t * t))
+        y = u_next + (t - 1.0) / t_next * (u_next - u)
+        u, t = u_next, t_next
+    return u

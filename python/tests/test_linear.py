@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import tron
-from conftest import cli_has, condensed, double_integrator
+from conftest import accelerated_proximal_gradient, cli_has, condensed_quadratic, double_integrator
 
 needs_cli_solve = pytest.mark.skipif(not cli_has("solve", "--out"),
                                      reason="this build's `tron solve` does not read problem files yet")
@@ -28,35 +28,15 @@ def l1_problem(**extra):
 def condensed_objective(A, B, x0, Q, R, QT, l1_u):
     """J(u) and the pieces FISTA needs, for the stage cost x'Qx + u'Ru + l1_u'|u| and the
     terminal x'QT x (x_0 fixed: its stage term is a constant)."""
-    n, m = B.shape
-    c, Gamma = condensed(A, B, x0, T)
-    W = np.kron(np.eye(T), Q)
-    W[-n:, -n:] = QT
-    Rb = np.kron(np.eye(T), R)
-    w = np.tile(l1_u, T)
-    const = x0 @ Q @ x0
-
-    def smooth(u):
-        x = c + Gamma @ u
-        return x @ W @ x + u @ Rb @ u + const
-
-    def grad(u):
-        return 2.0 * Gamma.T @ (W @ (c + Gamma @ u)) + 2.0 * Rb @ u
-
-    H = 2.0 * (Gamma.T @ W @ Gamma + Rb)
-    return smooth, grad, H, w
+    smooth, grad, H, _, _ = condensed_quadratic(A, B, x0, Q, R, QT, T)
+    return smooth, grad, H, np.tile(l1_u, T)
 
 
 def fista(smooth, grad, H, w, iterations=20000):
-    L = np.linalg.eigvalsh(H).max()
-    u = np.zeros(H.shape[0])
-    y, t = u.copy(), 1.0
-    for _ in range(iterations):
-        v = y - grad(y) / L
-        u_next = np.sign(v) * np.maximum(np.abs(v) - w / L, 0.0)
-        t_next = 0.5 * (1.0 + np.sqrt(1.0 + 4.0 * t * t))
-        y = u_next + (t - 1.0) / t_next * (u_next - u)
-        u, t = u_next, t_next
+    def soft_threshold(v, step):
+        return np.sign(v) * np.maximum(np.abs(v) - w * step, 0.0)
+
+    u = accelerated_proximal_gradient(grad, H, soft_threshold, iterations)
     return u, smooth(u) + w @ np.abs(u)
 
 
