@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
-// The differential-drive problem built from the public API: RK4 kinematics with autodiff
+// The differential-drive problem built from the public API: the RK4 step with analytic
 // Jacobians, quadratic control and goal costs, one hinge max-term per obstacle and wall.
 #include "experiments/diffdrive.hpp"
 
@@ -8,113 +8,94 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
-#include "tron/ocp/integrators.hpp"
+#include "tron/ocp/max_terms.hpp"
 #include "tron/ocp/quadratic_cost.hpp"
 
 namespace tron::experiments {
 namespace {
 
-// max(0, -s d(x)) with s = rho nu and d the signed clearance of the robot to a disc
-// (|p - c| - radius) or to a wall (normal' p - offset, the wall's half-plane being
-// normal' p >= offset). Pieces: (0, -s d).
-class ClearanceHinge final : public ocp::MaxTerm {
- public:
-  static ClearanceHinge disc(const Eigen::Vector2d& centre, double radius, double scale) {
-    return ClearanceHinge(true, centre, radius, scale);
-  }
-  static ClearanceHinge wall(const Eigen::Vector2d& normal, double offset, double scale) {
-    return ClearanceHinge(false, normal, offset, scale);
-  }
-
-  int num_pieces() const override { return 2; }
-
-  void values(int,
-              const Eigen::Ref<const Eigen::VectorXd>& x,
-              const Eigen::Ref<const Eigen::VectorXd>&,
-              Eigen::Ref<Eigen::VectorXd> g) const override {
-    g(0) = 0.0;
-    g(1) = -scale_ * clearance(x(0), x(1));
-  }
-
-  void jacobians(int,
-                 const Eigen::Ref<const Eigen::VectorXd>& x,
-                 const Eigen::Ref<const Eigen::VectorXd>&,
-                 Eigen::Ref<Eigen::VectorXd> g,
-                 Eigen::Ref<Eigen::MatrixXd> gx,
-                 Eigen::Ref<Eigen::MatrixXd> gu) const override {
-    gx.setZero();
-    gu.setZero();
-    g(0) = 0.0;
-    if (is_disc_) {
-      const double dx = x(0) - vector_(0), dy = x(1) - vector_(1);
-      const double r = std::max(std::hypot(dx, dy), kTiny);
-      g(1) = -scale_ * (r - scalar_);
-      gx(0, 1) = -scale_ * dx / r;
-      gx(1, 1) = -scale_ * dy / r;
-    } else {
-      g(1) = -scale_ * (vector_.dot(x.head<2>()) - scalar_);
-      gx(0, 1) = -scale_ * vector_(0);
-      gx(1, 1) = -scale_ * vector_(1);
-    }
-  }
-
-  void add_weighted_hessians(int,
-                             const Eigen::Ref<const Eigen::VectorXd>& x,
-                             const Eigen::Ref<const Eigen::VectorXd>&,
-                             const Eigen::Ref<const Eigen::VectorXd>& w,
-                             Eigen::Ref<Eigen::MatrixXd> lxx,
-                             Eigen::Ref<Eigen::MatrixXd>,
-                             Eigen::Ref<Eigen::MatrixXd>) const override {
-    if (!is_disc_) return;
-    // hess |p - c| = (I - n n') / r: the piece -s d is concave.
-    const double dx = x(0) - vector_(0), dy = x(1) - vector_(1);
-    const double r = std::max(std::hypot(dx, dy), kTiny);
-    const double nx = dx / r, ny = dy / r;
-    const double k = -w(1) * scale_ / r;
-    lxx(0, 0) += k * (1.0 - nx * nx);
-    lxx(0, 1) += -k * nx * ny;
-    lxx(1, 0) += -k * nx * ny;
-    lxx(1, 1) += k * (1.0 - ny * ny);
-  }
-
-  bool is_affine() const override { return !is_disc_; }
-
-  std::unique_ptr<ocp::MaxTerm> clone() const override {
-    return std::make_unique<ClearanceHinge>(*this);
-  }
-
-  double clearance(double px, double py) const {
-    if (is_disc_) return std::hypot(px - vector_(0), py - vector_(1)) - scalar_;
-    return vector_(0) * px + vector_(1) * py - scalar_;
-  }
-
- private:
-  static constexpr double kTiny = 1e-12;
-  ClearanceHinge(bool is_disc, const Eigen::Vector2d& vector, double scalar, double scale)
-      : is_disc_(is_disc), vector_(vector), scalar_(scalar), scale_(scale) {}
-
-  bool is_disc_;
-  Eigen::Vector2d vector_;  // disc centre or wall normal
-  double scalar_;           // disc radius (robot included) or wall offset
-  double scale_;            // rho nu
+// The 15 clearances of the scene, in the authors' order: the 11 obstacles, then the bottom/left
+// walls (x >= x_min + r), then the top/right ones (x <= x_max - r). A wall is the half-plane
+// normal' p >= offset.
+struct Wall {
+  Eigen::Vector2d normal;
+  double offset;
 };
 
-std::vector<ClearanceHinge> scene_terms(const DiffDriveTask& task) {
-  const double s = task.rho * task.nu;
-  std::vector<ClearanceHinge> terms;
-  for (const Obstacle& o : DiffDriveTask::obstacles()) {
-    terms.push_back(ClearanceHinge::disc(o.centre, o.radius + task.robot_radius, s));
-  }
-  // Bottom/left walls (x >= x_min + r), then top/right (x <= x_max - r), as the authors order.
-  terms.push_back(ClearanceHinge::wall({1.0, 0.0}, task.x_min + task.robot_radius, s));
-  terms.push_back(ClearanceHinge::wall({0.0, 1.0}, task.y_min + task.robot_radius, s));
-  terms.push_back(ClearanceHinge::wall({-1.0, 0.0}, -(task.x_max - task.robot_radius), s));
-  terms.push_back(ClearanceHinge::wall({0.0, -1.0}, -(task.y_max - task.robot_radius), s));
-  return terms;
+std::vector<Wall> walls(const DiffDriveTask& task) {
+  const double r = task.robot_radius;
+  return {{{1.0, 0.0}, task.x_min + r},
+          {{0.0, 1.0}, task.y_min + r},
+          {{-1.0, 0.0}, -(task.x_max - r)},
+          {{0.0, -1.0}, -(task.y_max - r)}};
 }
 
 }  // namespace
+
+DiffDriveDynamics::DiffDriveDynamics(double dt, double wheel_base)
+    : dt_(dt), wheel_base_(wheel_base) {
+  if (!std::isfinite(dt) || dt <= 0.0) {
+    throw std::invalid_argument("DiffDriveDynamics: dt = " + std::to_string(dt) +
+                                ": must be finite and > 0");
+  }
+  if (!std::isfinite(wheel_base) || wheel_base <= 0.0) {
+    throw std::invalid_argument("DiffDriveDynamics: wheel_base = " + std::to_string(wheel_base) +
+                                ": must be finite and > 0");
+  }
+}
+
+void DiffDriveDynamics::step(int,
+                             const Eigen::Ref<const Eigen::VectorXd>& x,
+                             const Eigen::Ref<const Eigen::VectorXd>& u,
+                             Eigen::Ref<Eigen::VectorXd> x_next) const {
+  const double s = 0.5 * (u[0] + u[1]);
+  const double w = (u[1] - u[0]) / wheel_base_;
+  const double h = x[2];
+  const double a = dt_ / 6.0;
+  const double hm = h + 0.5 * dt_ * w, h4 = h + dt_ * w;
+  const double c = std::cos(h) + 4.0 * std::cos(hm) + std::cos(h4);
+  const double sn = std::sin(h) + 4.0 * std::sin(hm) + std::sin(h4);
+  x_next[0] = x[0] + a * s * c;
+  x_next[1] = x[1] + a * s * sn;
+  x_next[2] = h4;
+}
+
+void DiffDriveDynamics::linearize(int,
+                                  const Eigen::Ref<const Eigen::VectorXd>& x,
+                                  const Eigen::Ref<const Eigen::VectorXd>& u,
+                                  Eigen::Ref<Eigen::VectorXd> x_next,
+                                  Eigen::Ref<Eigen::MatrixXd> fx,
+                                  Eigen::Ref<Eigen::MatrixXd> fu) const {
+  const double s = 0.5 * (u[0] + u[1]);
+  const double w = (u[1] - u[0]) / wheel_base_;
+  const double h = x[2];
+  const double a = dt_ / 6.0;
+  const double hm = h + 0.5 * dt_ * w, h4 = h + dt_ * w;
+  const double c1 = std::cos(h), s1 = std::sin(h);
+  const double cm = std::cos(hm), sm = std::sin(hm);
+  const double c4 = std::cos(h4), s4 = std::sin(h4);
+  const double c = c1 + 4.0 * cm + c4;
+  const double sn = s1 + 4.0 * sm + s4;
+  x_next[0] = x[0] + a * s * c;
+  x_next[1] = x[1] + a * s * sn;
+  x_next[2] = h4;
+  // d/dh, d/ds and d/dw of the two position components; s = (vl + vr)/2, w = (vr - vl)/L.
+  const double px_w = -a * s * dt_ * (2.0 * sm + s4), py_w = a * s * dt_ * (2.0 * cm + c4);
+  const double inv_l = 1.0 / wheel_base_;
+  fx(0, 0) = 1.0, fx(0, 1) = 0.0, fx(0, 2) = -a * s * sn;
+  fx(1, 0) = 0.0, fx(1, 1) = 1.0, fx(1, 2) = a * s * c;
+  fx(2, 0) = 0.0, fx(2, 1) = 0.0, fx(2, 2) = 1.0;
+  fu(0, 0) = 0.5 * a * c - inv_l * px_w, fu(0, 1) = 0.5 * a * c + inv_l * px_w;
+  fu(1, 0) = 0.5 * a * sn - inv_l * py_w, fu(1, 1) = 0.5 * a * sn + inv_l * py_w;
+  fu(2, 0) = -dt_ * inv_l, fu(2, 1) = dt_ * inv_l;
+}
+
+std::unique_ptr<ocp::Dynamics> DiffDriveDynamics::clone() const {
+  return std::make_unique<DiffDriveDynamics>(*this);
+}
 
 std::vector<Obstacle> DiffDriveTask::obstacles() {
   const double r2 = std::sqrt(2.0);
@@ -133,8 +114,14 @@ ocp::Problem DiffDriveTask::problem() const {
   control_cost->set_control_reference(Eigen::Vector2d(2.5, 2.5));
   ocp::Cost stage;
   stage.set_smooth(std::move(control_cost));
-  for (const ClearanceHinge& term : scene_terms(*this)) {
-    stage.add_max_term(std::make_unique<ClearanceHinge>(term));
+  // max(0, -s d_i) with s = rho nu: an analytic disc hinge per obstacle (d = |p - c| - 2 - r),
+  // an affine hinge max(0, s (offset - normal' p)) per wall.
+  const double s = rho * nu;
+  for (const Obstacle& o : obstacles()) {
+    stage.add_max_term(ocp::disc_hinge(0, 1, o.centre, o.radius + robot_radius, s));
+  }
+  for (const Wall& w : walls(*this)) {
+    stage.add_max_term(ocp::hinge(-w.normal, Eigen::VectorXd(), w.offset, s));
   }
 
   auto goal_cost = std::make_unique<ocp::QuadraticCost>(30.0 * Eigen::MatrixXd::Identity(3, 3));
@@ -142,9 +129,9 @@ ocp::Problem DiffDriveTask::problem() const {
   ocp::Cost terminal;
   terminal.set_smooth(std::move(goal_cost));
 
-  auto dynamics = ocp::make_continuous_dynamics<3, 2>(
-      DiffDriveKinematics{}, dt, rk3 ? ocp::Integrator::kRk3 : ocp::Integrator::kRk4);
-  return ocp::Problem(horizon, start(), std::move(dynamics), std::move(stage),
+  // RK4 and Kutta's RK3 are the same map here (DiffDriveDynamics), so `rk3` changes nothing;
+  // the analytic Jacobians replace autodiff through the integrator.
+  return ocp::Problem(horizon, start(), std::make_unique<DiffDriveDynamics>(dt), std::move(stage),
                       std::move(terminal));
 }
 
@@ -178,9 +165,12 @@ solvers::IlqrOptions DiffDriveTask::ilqr_options() const {
 
 double DiffDriveTask::min_clearance(const ocp::StateTrajectory& x) const {
   double best = std::numeric_limits<double>::infinity();
-  const std::vector<ClearanceHinge> terms = scene_terms(*this);
+  const std::vector<Obstacle> discs = obstacles();
+  const std::vector<Wall> sides = walls(*this);
   for (Eigen::Index t = 0; t < x.cols(); ++t) {
-    for (const ClearanceHinge& term : terms) best = std::min(best, term.clearance(x(0, t), x(1, t)));
+    const Eigen::Vector2d p = x.col(t).head<2>();
+    for (const Obstacle& o : discs) best = std::min(best, (p - o.centre).norm() - o.radius - robot_radius);
+    for (const Wall& w : sides) best = std::min(best, w.normal.dot(p) - w.offset);
   }
   return best;
 }

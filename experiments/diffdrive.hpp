@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "tron/ocp/problem.hpp"
@@ -36,6 +37,38 @@ struct DiffDriveKinematics {
   }
 };
 
+/// The discrete diff-drive step with analytic Jacobians. With the wheel speeds held over a step
+/// the heading rate w = (vr - vl)/2.58 is constant, so every Runge-Kutta stage sees the same w
+/// and speed s = (vl + vr)/2, and only the stage headings differ: RK4's four stages sit at
+/// h, h + dt w/2 (twice) and h + dt w, and Kutta's RK3's three at h, h + dt w/2, h + dt w, with
+/// weights (1, 2+2, 1)/6 and (1, 4, 1)/6: both are Simpson's rule on cos/sin of the heading,
+///   p+ = p + dt s/6 (c(h) + 4 c(h + dt w/2) + c(h + dt w)),  c = (cos, sin),  h+ = h + dt w,
+/// the same map (up to rounding) as make_continuous_dynamics of DiffDriveKinematics with either
+/// integrator, at three sincos and no autodiff per linearisation.
+class DiffDriveDynamics final : public ocp::Dynamics {
+ public:
+  /// Throws std::invalid_argument when dt or wheel_base is not finite and > 0.
+  explicit DiffDriveDynamics(double dt, double wheel_base = 2.58);
+
+  int state_dim() const override { return 3; }
+  int control_dim() const override { return 2; }
+  void step(int t,
+            const Eigen::Ref<const Eigen::VectorXd>& x,
+            const Eigen::Ref<const Eigen::VectorXd>& u,
+            Eigen::Ref<Eigen::VectorXd> x_next) const override;
+  void linearize(int t,
+                 const Eigen::Ref<const Eigen::VectorXd>& x,
+                 const Eigen::Ref<const Eigen::VectorXd>& u,
+                 Eigen::Ref<Eigen::VectorXd> x_next,
+                 Eigen::Ref<Eigen::MatrixXd> fx,
+                 Eigen::Ref<Eigen::MatrixXd> fu) const override;
+  std::unique_ptr<ocp::Dynamics> clone() const override;
+
+ private:
+  double dt_;
+  double wheel_base_;
+};
+
 /// A round obstacle (centre, radius) of the scene.
 struct Obstacle {
   Eigen::Vector2d centre;
@@ -46,6 +79,8 @@ struct Obstacle {
 struct DiffDriveTask {
   int horizon = 150;
   double dt = 1.0 / 6.0;
+  /// RK3 (the paper) instead of RK4 (the authors' code): for these kinematics both are the
+  /// same map (DiffDriveDynamics), so the flag is kept for the record and changes nothing.
   bool rk3 = false;
   /// Outer iterations of TRON and iterations of the iLQR baseline (EXPERIMENTS.md: 200).
   int iterations = 200;

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
-// AffineMaxTerm and the L1 / hinge helpers built on it.
+// AffineMaxTerm and the L1 / hinge helpers built on it; the disc-obstacle hinge.
 #include "tron/ocp/max_terms.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -174,6 +175,96 @@ std::unique_ptr<MaxTerm> hinge(const Eigen::Ref<const Eigen::VectorXd>& ax,
   Eigen::VectorXd g0(2);
   g0 << 0.0, weight * b;
   return std::make_unique<AffineMaxTerm>(std::move(gx), std::move(gu), std::move(g0));
+}
+
+DiscHinge::DiscHinge(int ix, int iy, const Eigen::Vector2d& centre, double radius, double weight)
+    : ix_(ix), iy_(iy), centre_(centre), radius_(radius), weight_(weight) {
+  if (ix < 0 || iy < 0 || ix == iy) {
+    throw std::invalid_argument("DiscHinge: ix = " + std::to_string(ix) + ", iy = " +
+                                std::to_string(iy) + ": must be >= 0 and distinct");
+  }
+  if (!centre.allFinite()) throw std::invalid_argument("DiscHinge: centre is not finite");
+  if (!std::isfinite(radius) || radius < 0.0) {
+    throw std::invalid_argument("DiscHinge: radius = " + std::to_string(radius) +
+                                ": must be finite and >= 0");
+  }
+  check_weight(weight, "DiscHinge");
+}
+
+double DiscHinge::clearance(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  const double dx = x[ix_] - centre_[0], dy = x[iy_] - centre_[1];
+  return std::sqrt(dx * dx + dy * dy) - radius_;
+}
+
+void DiscHinge::values(int,
+                       const Eigen::Ref<const Eigen::VectorXd>& x,
+                       const Eigen::Ref<const Eigen::VectorXd>&,
+                       Eigen::Ref<Eigen::VectorXd> g) const {
+  g[0] = 0.0;
+  g[1] = -weight_ * clearance(x);
+}
+
+void DiscHinge::jacobians(int,
+                          const Eigen::Ref<const Eigen::VectorXd>& x,
+                          const Eigen::Ref<const Eigen::VectorXd>&,
+                          Eigen::Ref<Eigen::VectorXd> g,
+                          Eigen::Ref<Eigen::MatrixXd> gx,
+                          Eigen::Ref<Eigen::MatrixXd> gu) const {
+  TRON_ASSERT(gx.rows() == x.size() && gx.cols() == 2 && gu.cols() == 2);
+  const double dx = x[ix_] - centre_[0], dy = x[iy_] - centre_[1];
+  const double r = std::sqrt(dx * dx + dy * dy);
+  g[0] = 0.0;
+  g[1] = weight_ * (radius_ - r);
+  // Plain stores through the data pointers (the Refs are small and strided).
+  const Eigen::Index n = gx.rows(), sx = gx.outerStride();
+  double* c0 = gx.data();
+  double* c1 = c0 + sx;
+  for (Eigen::Index i = 0; i < n; ++i) c0[i] = c1[i] = 0.0;
+  if (r > 0.0) {
+    const double k = -weight_ / r;
+    c1[ix_] = k * dx;
+    c1[iy_] = k * dy;
+  }
+  const Eigen::Index m = gu.rows();
+  if (m > 0) {
+    double* u0 = gu.data();
+    double* u1 = u0 + gu.outerStride();
+    for (Eigen::Index i = 0; i < m; ++i) u0[i] = u1[i] = 0.0;
+  }
+}
+
+void DiscHinge::add_weighted_hessians(int,
+                                      const Eigen::Ref<const Eigen::VectorXd>& x,
+                                      const Eigen::Ref<const Eigen::VectorXd>&,
+                                      const Eigen::Ref<const Eigen::VectorXd>& w,
+                                      Eigen::Ref<Eigen::MatrixXd> lxx,
+                                      Eigen::Ref<Eigen::MatrixXd>,
+                                      Eigen::Ref<Eigen::MatrixXd>) const {
+  // w_2 weight hess(radius - r) = -(w_2 weight / r) (I - n n') = -(w_2 weight / r^3) (r^2 I - d d').
+  const double dx = x[ix_] - centre_[0], dy = x[iy_] - centre_[1];
+  const double r2 = dx * dx + dy * dy;
+  if (!(r2 > 0.0) || w[1] == 0.0) return;
+  const double r = std::sqrt(r2);
+  const double k = -w[1] * weight_ / (r2 * r);
+  lxx(ix_, ix_) += k * dy * dy;
+  lxx(iy_, iy_) += k * dx * dx;
+  lxx(ix_, iy_) -= k * dx * dy;
+  lxx(iy_, ix_) -= k * dx * dy;
+}
+
+std::string DiscHinge::validate(int state_dim, int, int) const {
+  if (std::max(ix_, iy_) >= state_dim) {
+    return "DiscHinge: ix = " + std::to_string(ix_) + ", iy = " + std::to_string(iy_) +
+           ": the state has size " + std::to_string(state_dim);
+  }
+  return {};
+}
+
+std::unique_ptr<MaxTerm> DiscHinge::clone() const { return std::make_unique<DiscHinge>(*this); }
+
+std::unique_ptr<MaxTerm> disc_hinge(int ix, int iy, const Eigen::Vector2d& centre, double radius,
+                                    double weight) {
+  return std::make_unique<DiscHinge>(ix, iy, centre, radius, weight);
 }
 
 }  // namespace tron::ocp

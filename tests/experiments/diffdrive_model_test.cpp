@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <stdexcept>
 
 #include "experiments/diffdrive.hpp"
 #include "tron/ocp/integrators.hpp"
@@ -72,6 +73,57 @@ TEST(DiffDriveModel, JacobiansMatchCentralDifferences) {
       EXPECT_TRUE(cu.ok) << cu.log;
     }
   }
+}
+
+// The analytic step the task uses: the same map and Jacobians as autodiff through RK4 and
+// through Kutta's RK3 of DiffDriveKinematics (to rounding), and Jacobians against central
+// differences.
+TEST(DiffDriveModel, AnalyticStepIsTheRungeKuttaStep) {
+  const DiffDriveDynamics analytic(1.0 / 6.0);
+  const auto rk4 = dynamics(false, 1.0 / 6.0);
+  const auto rk3 = dynamics(true, 1.0 / 6.0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::VectorXd x = Eigen::Vector3d(20 * unit(rng), 30 * unit(rng), 7 * unit(rng));
+    const Eigen::VectorXd u = Eigen::Vector2d(5 * unit(rng), 5 * unit(rng));
+    Eigen::VectorXd next(3), next_ad(3), next_step(3);
+    Eigen::MatrixXd fx(3, 3), fu(3, 2), fx_ad(3, 3), fu_ad(3, 2);
+    analytic.linearize(0, x, u, next, fx, fu);
+    analytic.step(0, x, u, next_step);
+    EXPECT_EQ(next, next_step);
+    for (const ocp::Dynamics* reference : {rk4.get(), rk3.get()}) {
+      reference->linearize(0, x, u, next_ad, fx_ad, fu_ad);
+      EXPECT_LT((next - next_ad).cwiseAbs().maxCoeff(), 1e-12) << i;
+      EXPECT_LT((fx - fx_ad).cwiseAbs().maxCoeff(), 1e-12) << i;
+      EXPECT_LT((fu - fu_ad).cwiseAbs().maxCoeff(), 1e-12) << i;
+    }
+    auto f = [&](const Eigen::VectorXd& xv, const Eigen::VectorXd& uv) {
+      Eigen::VectorXd out(3);
+      analytic.step(0, xv, uv, out);
+      return out;
+    };
+    auto cx = testing::check_jacobian([&](const Eigen::VectorXd& v) { return f(v, u); }, fx, x, "fx");
+    auto cu = testing::check_jacobian([&](const Eigen::VectorXd& v) { return f(x, v); }, fu, u, "fu");
+    EXPECT_TRUE(cx.ok) << cx.log;
+    EXPECT_TRUE(cu.ok) << cu.log;
+  }
+  // The task's problem steps with it (either rk3 setting), and the copy is a copy.
+  for (bool rk3_flag : {false, true}) {
+    DiffDriveTask task;
+    task.rk3 = rk3_flag;
+    const ocp::Problem problem = task.problem();
+    const Eigen::VectorXd x = Eigen::Vector3d(1.0, -3.0, 2.0), u = Eigen::Vector2d(0.5, 2.0);
+    Eigen::VectorXd a(3), b(3);
+    problem.dynamics().step(0, x, u, a);
+    rk4->step(0, x, u, b);
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  const auto copy = analytic.clone();
+  EXPECT_EQ(copy->state_dim(), 3);
+  EXPECT_EQ(copy->control_dim(), 2);
+  EXPECT_THROW(DiffDriveDynamics(0.0), std::invalid_argument);
+  EXPECT_THROW(DiffDriveDynamics(0.1, -1.0), std::invalid_argument);
 }
 
 }  // namespace

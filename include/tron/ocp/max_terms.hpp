@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
 // Max-terms with affine pieces, g_j(x, u) = ax_j'x + au_j'u + b_j, and the ready-made terms
-// built from them: |u_i|, |x_i|, L1 norms as sums of such terms, hinges max(0, h).
+// built from them: |u_i|, |x_i|, L1 norms as sums of such terms, hinges max(0, h); and the
+// hinge of a disc obstacle's penetration, with analytic derivatives.
 #pragma once
 
 #include <Eigen/Core>
@@ -80,5 +81,66 @@ std::unique_ptr<MaxTerm> hinge(const Eigen::Ref<const Eigen::VectorXd>& ax,
                                const Eigen::Ref<const Eigen::VectorXd>& au,
                                double b,
                                double weight = 1.0);
+
+/// weight * max(0, radius - |p - centre|) with p = (x_ix, x_iy): how deep the point p (e.g. a
+/// round robot's centre) is inside the disc of `radius` around `centre` (an obstacle inflated by
+/// the robot's radius), hinged, i.e. the hinge of minus the signed distance of p to the disc.
+/// Pieces (0, weight (radius - |p - centre|)), with exact Jacobians and piece Hessians
+/// (-weight (I - n n') / |p - centre|, n the unit vector from the centre: the piece is concave).
+/// At p = centre, where the distance is not differentiable, the gradient and Hessian are taken
+/// as zero. Depends on x only (valid in stage and terminal costs); no method allocates.
+/// An analytic alternative to the same term through AutoDiffMaxTerm, about ten times cheaper.
+class DiscHinge final : public MaxTerm {
+ public:
+  /// Throws std::invalid_argument naming the field when ix or iy < 0, ix == iy, the centre is
+  /// not finite, radius < 0 or weight < 0 (or either not finite).
+  DiscHinge(int ix, int iy, const Eigen::Vector2d& centre, double radius, double weight = 1.0);
+
+  int num_pieces() const override { return 2; }
+
+  void values(int t,
+              const Eigen::Ref<const Eigen::VectorXd>& x,
+              const Eigen::Ref<const Eigen::VectorXd>& u,
+              Eigen::Ref<Eigen::VectorXd> g) const override;
+
+  void jacobians(int t,
+                 const Eigen::Ref<const Eigen::VectorXd>& x,
+                 const Eigen::Ref<const Eigen::VectorXd>& u,
+                 Eigen::Ref<Eigen::VectorXd> g,
+                 Eigen::Ref<Eigen::MatrixXd> gx,
+                 Eigen::Ref<Eigen::MatrixXd> gu) const override;
+
+  void add_weighted_hessians(int t,
+                             const Eigen::Ref<const Eigen::VectorXd>& x,
+                             const Eigen::Ref<const Eigen::VectorXd>& u,
+                             const Eigen::Ref<const Eigen::VectorXd>& w,
+                             Eigen::Ref<Eigen::MatrixXd> lxx,
+                             Eigen::Ref<Eigen::MatrixXd> lux,
+                             Eigen::Ref<Eigen::MatrixXd> luu) const override;
+
+  /// Rejects a state of size <= max(ix, iy).
+  [[nodiscard]] std::string validate(int state_dim, int control_dim, int last_step) const override;
+
+  std::unique_ptr<MaxTerm> clone() const override;
+
+  /// |p - centre| - radius: the signed distance of p to the disc (negative inside).
+  double clearance(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+
+  int ix() const { return ix_; }
+  int iy() const { return iy_; }
+  const Eigen::Vector2d& centre() const { return centre_; }
+  double radius() const { return radius_; }
+  double weight() const { return weight_; }
+
+ private:
+  int ix_, iy_;
+  Eigen::Vector2d centre_;
+  double radius_;
+  double weight_;
+};
+
+/// std::make_unique<DiscHinge>(ix, iy, centre, radius, weight).
+std::unique_ptr<MaxTerm> disc_hinge(int ix, int iy, const Eigen::Vector2d& centre, double radius,
+                                    double weight = 1.0);
 
 }  // namespace tron::ocp
