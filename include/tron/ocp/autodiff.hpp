@@ -160,23 +160,47 @@ Eigen::Matrix<double, K, 1> evaluate_values(const F& f,
   return out;
 }
 
-// The K outputs of f(t, x, u, out) as first-order duals over (x, u) (seed_first): output j
-// has value out[j].value() and gradient out[j].derivatives() (x entries first, then u). The
-// callers copy the gradients into their own Jacobian layout.
+// The K outputs of f(t, x, u, out) as duals over (x, u): Order 1 seeds first-order variables
+// (seed_first), Order 2 second-order ones (seed_second).
+template <int Order, int Nx, int Nu, int K, class F>
+auto evaluate_duals(const F& f,
+                    int t,
+                    const Eigen::Ref<const Eigen::VectorXd>& x,
+                    const Eigen::Ref<const Eigen::VectorXd>& u) {
+  static_assert(Order == 1 || Order == 2, "evaluate_duals: order 1 or 2");
+  using D = std::conditional_t<Order == 1, autodiff::Dual<Nx + Nu>, autodiff::Dual2<Nx + Nu>>;
+  Eigen::Matrix<D, Nx, 1> xs;
+  Eigen::Matrix<D, Nu, 1> us;
+  if constexpr (Order == 1) {
+    seed_first<Nx, Nu>(x, u, xs, us);
+  } else {
+    seed_second<Nx, Nu>(x, u, xs, us);
+  }
+  Eigen::Matrix<D, K, 1> out;
+  out.setConstant(D(0.0));
+  call_with_step(f, t, std::as_const(xs), std::as_const(us), out);
+  return out;
+}
+
+// First order: output j has value out[j].value() and gradient out[j].derivatives() (x entries
+// first, then u); the callers copy the gradients into their own Jacobian layout.
 template <int Nx, int Nu, int K, class F>
 Eigen::Matrix<autodiff::Dual<Nx + Nu>, K, 1> evaluate_first(
     const F& f,
     int t,
     const Eigen::Ref<const Eigen::VectorXd>& x,
     const Eigen::Ref<const Eigen::VectorXd>& u) {
-  using D = autodiff::Dual<Nx + Nu>;
-  Eigen::Matrix<D, Nx, 1> xs;
-  Eigen::Matrix<D, Nu, 1> us;
-  seed_first<Nx, Nu>(x, u, xs, us);
-  Eigen::Matrix<D, K, 1> out;
-  out.setConstant(D(0.0));
-  call_with_step(f, t, std::as_const(xs), std::as_const(us), out);
-  return out;
+  return evaluate_duals<1, Nx, Nu, K>(f, t, x, u);
+}
+
+// Second order (forward over forward): the Hessians of the outputs.
+template <int Nx, int Nu, int K, class F>
+Eigen::Matrix<autodiff::Dual2<Nx + Nu>, K, 1> evaluate_second(
+    const F& f,
+    int t,
+    const Eigen::Ref<const Eigen::VectorXd>& x,
+    const Eigen::Ref<const Eigen::VectorXd>& u) {
+  return evaluate_duals<2, Nx, Nu, K>(f, t, x, u);
 }
 
 // Where copy_first_order puts the gradient of output j: column j of the Jacobians (max-term
@@ -194,6 +218,9 @@ void copy_first_order(const Eigen::Matrix<autodiff::Dual<Nx + Nu>, K, 1>& out,
     return Layout == GradientLayout::kColumns ? m(variable, output) : m(output, variable);
   };
   TRON_ASSERT(v.size() == K);
+  TRON_ASSERT(Layout == GradientLayout::kColumns
+                  ? dx.rows() == Nx && dx.cols() == K && du.cols() == K
+                  : dx.rows() == K && dx.cols() == Nx && du.rows() == K);
   for (int j = 0; j < K; ++j) {
     v[j] = out[j].value();
     for (int i = 0; i < Nx; ++i) entry(dx, j, i) = out[j].derivatives()[i];
@@ -206,23 +233,6 @@ void copy_first_order(const Eigen::Matrix<autodiff::Dual<Nx + Nu>, K, 1>& out,
   } else {
     du.setZero();
   }
-}
-
-// The K outputs of f(t, x, u, out) as second-order duals over (x, u) (seed_second).
-template <int Nx, int Nu, int K, class F>
-Eigen::Matrix<autodiff::Dual2<Nx + Nu>, K, 1> evaluate_second(
-    const F& f,
-    int t,
-    const Eigen::Ref<const Eigen::VectorXd>& x,
-    const Eigen::Ref<const Eigen::VectorXd>& u) {
-  using D2 = autodiff::Dual2<Nx + Nu>;
-  Eigen::Matrix<D2, Nx, 1> xs;
-  Eigen::Matrix<D2, Nu, 1> us;
-  seed_second<Nx, Nu>(x, u, xs, us);
-  Eigen::Matrix<D2, K, 1> out;
-  out.setConstant(D2(0.0));
-  call_with_step(f, t, std::as_const(xs), std::as_const(us), out);
-  return out;
 }
 
 // Adds sum_j w_j hess out_j (symmetrised) into the blocks lxx, lux, luu.
@@ -238,6 +248,52 @@ void add_weighted_hessian_blocks(const Eigen::Matrix<autodiff::Dual2<Nx + Nu>, K
   for (int j = 1; j < K; ++j) weighted += out[j] * D(w[j]);
   add_hessian_blocks<Nx, Nu>(weighted, lxx, lux, luu);
 }
+
+// values(), jacobians() and add_weighted_hessians() of K rows written by a functor, for the
+// interfaces whose three methods have these signatures (MaxTerm: pieces, gradients in columns;
+// Constraint: rows, gradients in rows). The derived class adds the rest of its interface.
+template <class Base, GradientLayout Layout, class Functor, int Nx, int Nu, int K>
+class AutoDiffRows : public Base {
+ public:
+  static constexpr int kNumVariables = Nx + Nu;
+  using Dual = autodiff::Dual<kNumVariables>;
+  using Dual2 = autodiff::Dual2<kNumVariables>;
+
+  explicit AutoDiffRows(Functor functor) : functor_(std::move(functor)) {}
+
+  void values(int t,
+              const Eigen::Ref<const Eigen::VectorXd>& x,
+              const Eigen::Ref<const Eigen::VectorXd>& u,
+              Eigen::Ref<Eigen::VectorXd> v) const override {
+    TRON_ASSERT(v.size() == K);
+    v = evaluate_values<Nx, Nu, K>(functor_, t, x, u);
+  }
+
+  void jacobians(int t,
+                 const Eigen::Ref<const Eigen::VectorXd>& x,
+                 const Eigen::Ref<const Eigen::VectorXd>& u,
+                 Eigen::Ref<Eigen::VectorXd> v,
+                 Eigen::Ref<Eigen::MatrixXd> dx,
+                 Eigen::Ref<Eigen::MatrixXd> du) const override {
+    copy_first_order<Layout, Nx, Nu, K>(evaluate_first<Nx, Nu, K>(functor_, t, x, u), v, dx, du);
+  }
+
+  void add_weighted_hessians(int t,
+                             const Eigen::Ref<const Eigen::VectorXd>& x,
+                             const Eigen::Ref<const Eigen::VectorXd>& u,
+                             const Eigen::Ref<const Eigen::VectorXd>& w,
+                             Eigen::Ref<Eigen::MatrixXd> lxx,
+                             Eigen::Ref<Eigen::MatrixXd> lux,
+                             Eigen::Ref<Eigen::MatrixXd> luu) const override {
+    add_weighted_hessian_blocks<Nx, Nu, K>(evaluate_second<Nx, Nu, K>(functor_, t, x, u), w, lxx,
+                                           lux, luu);
+  }
+
+  const Functor& functor() const { return functor_; }
+
+ private:
+  Functor functor_;
+};
 
 // The message of validate() for a model of fixed sizes; Nu == 0 accepts any control size
 // (the model does not depend on u, e.g. a terminal cost or a state-only obstacle term).
@@ -307,7 +363,6 @@ class AutoDiffDynamics : public Dynamics {
                  Eigen::Ref<Eigen::VectorXd> x_next,
                  Eigen::Ref<Eigen::MatrixXd> fx,
                  Eigen::Ref<Eigen::MatrixXd> fu) const override {
-    TRON_ASSERT(fx.rows() == Nx && fx.cols() == Nx && fu.rows() == Nx && fu.cols() == Nu);
     detail::copy_first_order<detail::GradientLayout::kRows, Nx, Nu, Nx>(
         detail::evaluate_first<Nx, Nu, Nx>(functor_, t, x, u), x_next, fx, fu);
   }
@@ -406,48 +461,16 @@ class AutoDiffSmoothCost : public SmoothCost {
 ///   terms such as obstacle hinges: then gu is set to zero and nothing is added to lux, luu).
 /// \tparam K number of pieces, >= 2. A hinge max(0, h(x)) is K = 2 with g << S(0), h.
 template <class Functor, int Nx, int Nu, int K>
-class AutoDiffMaxTerm : public MaxTerm {
+class AutoDiffMaxTerm
+    : public detail::AutoDiffRows<MaxTerm, detail::GradientLayout::kColumns, Functor, Nx, Nu, K> {
   static_assert(Nx >= 1 && Nu >= 0, "AutoDiffMaxTerm: Nx >= 1 and Nu >= 0 must be fixed");
   static_assert(K >= 2, "AutoDiffMaxTerm: a max-term needs K >= 2 pieces");
+  using Rows = detail::AutoDiffRows<MaxTerm, detail::GradientLayout::kColumns, Functor, Nx, Nu, K>;
 
  public:
-  static constexpr int kNumVariables = Nx + Nu;
-  using Dual = autodiff::Dual<kNumVariables>;
-  using Dual2 = autodiff::Dual2<kNumVariables>;
-
-  explicit AutoDiffMaxTerm(Functor functor = Functor()) : functor_(std::move(functor)) {}
+  explicit AutoDiffMaxTerm(Functor functor = Functor()) : Rows(std::move(functor)) {}
 
   int num_pieces() const override { return K; }
-
-  void values(int t,
-              const Eigen::Ref<const Eigen::VectorXd>& x,
-              const Eigen::Ref<const Eigen::VectorXd>& u,
-              Eigen::Ref<Eigen::VectorXd> g) const override {
-    TRON_ASSERT(g.size() == K);
-    g = detail::evaluate_values<Nx, Nu, K>(functor_, t, x, u);
-  }
-
-  void jacobians(int t,
-                 const Eigen::Ref<const Eigen::VectorXd>& x,
-                 const Eigen::Ref<const Eigen::VectorXd>& u,
-                 Eigen::Ref<Eigen::VectorXd> g,
-                 Eigen::Ref<Eigen::MatrixXd> gx,
-                 Eigen::Ref<Eigen::MatrixXd> gu) const override {
-    TRON_ASSERT(g.size() == K && gx.rows() == Nx && gx.cols() == K && gu.cols() == K);
-    detail::copy_first_order<detail::GradientLayout::kColumns, Nx, Nu, K>(
-        detail::evaluate_first<Nx, Nu, K>(functor_, t, x, u), g, gx, gu);
-  }
-
-  void add_weighted_hessians(int t,
-                             const Eigen::Ref<const Eigen::VectorXd>& x,
-                             const Eigen::Ref<const Eigen::VectorXd>& u,
-                             const Eigen::Ref<const Eigen::VectorXd>& w,
-                             Eigen::Ref<Eigen::MatrixXd> lxx,
-                             Eigen::Ref<Eigen::MatrixXd> lux,
-                             Eigen::Ref<Eigen::MatrixXd> luu) const override {
-    detail::add_weighted_hessian_blocks<Nx, Nu, K>(
-        detail::evaluate_second<Nx, Nu, K>(functor_, t, x, u), w, lxx, lux, luu);
-  }
 
   [[nodiscard]] std::string validate(int state_dim, int control_dim, int) const override {
     return detail::fixed_size_mismatch<Nx, Nu>("AutoDiffMaxTerm", state_dim, control_dim);
@@ -456,11 +479,6 @@ class AutoDiffMaxTerm : public MaxTerm {
   std::unique_ptr<MaxTerm> clone() const override {
     return std::make_unique<AutoDiffMaxTerm>(*this);
   }
-
-  const Functor& functor() const { return functor_; }
-
- private:
-  Functor functor_;
 };
 
 /// AutoDiffDynamics from a functor or generic lambda (type deduced).
