@@ -32,6 +32,18 @@ def cli_has(subcommand, option):
     return option in run.stdout
 
 
+def cli_solve(cli, problem_path, out_dir, *options):
+    """`tron solve PROBLEM --out OUT --quiet [options]`: the parsed result file (the run must
+    succeed)."""
+    import json
+    import subprocess
+    out = pathlib.Path(out_dir) / "result.json"
+    run = subprocess.run([str(cli), "solve", str(problem_path), "--out", str(out), "--quiet", *options],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    return json.loads(out.read_text())
+
+
 def has_experiment(name):
     import tron
     return hasattr(tron.experiments, name)

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 import tron
-from conftest import (SOURCE_DIR, accelerated_proximal_gradient, cli_has, condensed_quadratic,
-                      double_integrator)
+from conftest import (SOURCE_DIR, accelerated_proximal_gradient, cli_has, cli_solve,
+                      condensed_quadratic, double_integrator)
 
 needs_cli_solve = pytest.mark.skipif(not cli_has("solve", "--out"),
                                      reason="this build's `tron solve` does not read problem files yet")
@@ -217,11 +217,7 @@ def test_constrained_linear_problem_meets_the_kkt_conditions(solver):
 @pytest.mark.parametrize("solver", ["tron", "ilqr"])
 def test_constrained_file_gives_the_cli_result(cli, tmp_path, solver):
     path = SOURCE_DIR / "tests" / "data" / "linear_constrained.json"
-    out = tmp_path / "result.json"
-    run = subprocess.run([str(cli), "solve", str(path), "--solver", solver, "--out", str(out), "--quiet"],
-                         capture_output=True, text=True)
-    assert run.returncode == 0, run.stderr
-    expected = json.loads(out.read_text())
+    expected = cli_solve(cli, path, tmp_path, "--solver", solver)
     problem = tron.LinearProblem.from_json(path)
     assert problem.has_constraints and problem.constraints["x_min"][0] == -np.inf
     result = tron.solve(problem, solver=solver)
@@ -253,11 +249,7 @@ def test_control_bounds_of_a_linear_problem_go_to_the_file_and_the_cli(cli, tmp_
     np.testing.assert_array_equal(problem.constraints["u_max"], U_MAX)
     path = tmp_path / "bounded.json"
     path.write_text(problem.to_json())
-    out = tmp_path / "result.json"
-    run = subprocess.run([str(cli), "solve", str(path), "--out", str(out), "--quiet"],
-                         capture_output=True, text=True)
-    assert run.returncode == 0, run.stderr
-    expected = json.loads(out.read_text())
+    expected = cli_solve(cli, path, tmp_path)
     result = tron.solve(problem)
     assert result.objective == expected["objective"]
     np.testing.assert_array_equal(result.u, np.array(expected["u"]))

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 import tron
-from conftest import accelerated_proximal_gradient, cli_has, condensed_quadratic, double_integrator
+from conftest import (accelerated_proximal_gradient, cli_has, cli_solve, condensed_quadratic,
+                      double_integrator)
 
 needs_cli_solve = pytest.mark.skipif(not cli_has("solve", "--out"),
                                      reason="this build's `tron solve` does not read problem files yet")
@@ -89,11 +90,7 @@ def test_python_and_cli_results_are_identical(cli, tmp_path):
     problem = l1_problem(max_terms=[[{"ax": [0, 0, 1, 0], "b": -0.5}, {"b": 0.0}]])
     path = tmp_path / "problem.json"
     path.write_text(problem.to_json())
-    out = tmp_path / "result.json"
-    run = subprocess.run([str(cli), "solve", str(path), "--out", str(out), "--quiet"],
-                         capture_output=True, text=True)
-    assert run.returncode == 0, run.stderr
-    expected = json.loads(out.read_text())
+    expected = cli_solve(cli, path, tmp_path)
     from_file = tron.LinearProblem.from_json(path)
     result = tron.solve(from_file)
     assert result.status == expected["status"]
