@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
-// The steerable-needle problem built from the public API: exact SE(3) steps with autodiff
-// Jacobians, a quadratic control cost plus a box barrier, and the L1 spin-rate term.
+// The steerable-needle problem built from the public API: exact SE(3) steps with analytic
+// (or autodiff) Jacobians, a quadratic control cost plus a box barrier, and the L1 spin term.
 #include "experiments/needle.hpp"
 
 #include <algorithm>
@@ -68,7 +68,148 @@ class NeedleStageCost final : public ocp::SmoothCost {
   }
 };
 
+// The coefficients of SO(3)'s exponential and its Jacobians at the angle th (given th^2):
+// a = sin(th)/th, b = (1 - cos(th))/th^2, c = (th - sin(th))/th^3, with
+//   exp([r]x) = I + a K + b K^2,  Jr(r) = I - b K + c K^2,  K = [r]x,
+// and, for the step's own rotation, db/d(th^2) and dc/d(th^2). Series in th^2 below 1e-2
+// (truncation error below 1e-17 there; the closed forms lose at most 1e-13 relative above).
+struct RotationCoefficients {
+  double a, b, c;
+};
+
+RotationCoefficients rotation_coefficients(double t2) {
+  if (t2 < 1e-2) {
+    return {1.0 - t2 * (1.0 / 6.0 - t2 * (1.0 / 120.0 - t2 * (1.0 / 5040.0 - t2 / 362880.0))),
+            0.5 - t2 * (1.0 / 24.0 - t2 * (1.0 / 720.0 - t2 * (1.0 / 40320.0 - t2 / 3628800.0))),
+            1.0 / 6.0 -
+                t2 * (1.0 / 120.0 - t2 * (1.0 / 5040.0 - t2 * (1.0 / 362880.0 - t2 / 39916800.0)))};
+  }
+  const double th = std::sqrt(t2);
+  const double s = std::sin(th);
+  const double half = std::sin(0.5 * th);
+  return {s / th, 2.0 * half * half / t2, (th - s) / (t2 * th)};
+}
+
+// db/d(th^2) = (a - 2b)/(2 th^2) and dc/d(th^2) = (b - 3c)/(2 th^2).
+void coefficient_slopes(double t2, const RotationCoefficients& k, double& db, double& dc) {
+  if (t2 < 1e-2) {
+    db = -1.0 / 24.0 + t2 * (2.0 / 720.0 - t2 * (3.0 / 40320.0 - t2 * (4.0 / 3628800.0)));
+    dc = -1.0 / 120.0 + t2 * (2.0 / 5040.0 - t2 * (3.0 / 362880.0 - t2 * (4.0 / 39916800.0)));
+  } else {
+    db = (k.a - 2.0 * k.b) / (2.0 * t2);
+    dc = (k.b - 3.0 * k.c) / (2.0 * t2);
+  }
+}
+
+Eigen::Vector3d cross3(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return detail::cross<double>(a, b);
+}
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d K;
+  K << 0.0, -v(2), v(1), v(2), 0.0, -v(0), -v(1), v(0), 0.0;
+  return K;
+}
+
+// I + alpha K + beta K^2.
+Eigen::Matrix3d polynomial(const Eigen::Matrix3d& K, const Eigen::Matrix3d& K2, double alpha,
+                           double beta) {
+  Eigen::Matrix3d M = alpha * K + beta * K2;
+  M.diagonal().array() += 1.0;
+  return M;
+}
+
 }  // namespace
+
+void NeedleModel::linearize(const Eigen::Matrix<double, 6, 1>& x,
+                            const Eigen::Vector3d& u,
+                            Eigen::Matrix<double, 6, 1>& x_next,
+                            Eigen::Matrix<double, 6, 6>& fx,
+                            Eigen::Matrix<double, 6, 3>& fu) const {
+  (*this)(x, u, x_next);
+  const double v = u(0), w = u(1), k = u(2);
+
+  // The current orientation R = exp([r]x) and its right Jacobian.
+  const Eigen::Vector3d r = x.tail<3>();
+  const RotationCoefficients cr = rotation_coefficients(r.squaredNorm());
+  const Eigen::Matrix3d K = skew(r);
+  const Eigen::Matrix3d K2 = K * K;
+  const Eigen::Matrix3d R = polynomial(K, K2, cr.a, cr.b);
+  const Eigen::Matrix3d jr = polynomial(K, K2, -cr.b, cr.c);
+
+  // The step's rotation omega = w dt (angular (v k, 0, w) dt), translation l = (0, 0, v dt),
+  // dp = V(omega) l = l + b omega x l + c omega x (omega x l).
+  const Eigen::Vector3d omega(v * k * dt, 0.0, w * dt);
+  const Eigen::Vector3d l(0.0, 0.0, v * dt);
+  const double a2 = omega.squaredNorm();
+  const RotationCoefficients co = rotation_coefficients(a2);
+  double db, dc;
+  coefficient_slopes(a2, co, db, dc);
+  const Eigen::Vector3d wl = cross3(omega, l);
+  const Eigen::Vector3d wwl = cross3(omega, wl);
+  const Eigen::Vector3d dp = l + co.b * wl + co.c * wwl;
+
+  // d omega / du and d l / du (columns v, w, k).
+  Eigen::Matrix3d domega = Eigen::Matrix3d::Zero();
+  domega(0, 0) = k * dt;
+  domega(2, 1) = dt;
+  domega(0, 2) = v * dt;
+  Eigen::Matrix3d ddp;  // d(dp)/du
+  for (int j = 0; j < 3; ++j) {
+    const Eigen::Vector3d dw = domega.col(j);
+    const Eigen::Vector3d dl(0.0, 0.0, j == 0 ? dt : 0.0);
+    const Eigen::Vector3d dwl = cross3(dw, l) + cross3(omega, dl);
+    const Eigen::Vector3d dwwl = cross3(dw, wl) + cross3(omega, dwl);
+    const double da2 = 2.0 * omega.dot(dw);
+    ddp.col(j) = dl + (db * da2) * wl + co.b * dwl + (dc * da2) * wwl + co.c * dwwl;
+  }
+
+  fx.setZero();
+  fx.topLeftCorner<3, 3>().setIdentity();
+  fx.block<3, 3>(0, 3).noalias() = -(R * skew(dp)) * jr;
+  fu.topRows<3>().noalias() = R * ddp;
+
+  // r' = log(exp([r]x) exp([omega]x)): dr' = Jr(r')^-1 (exp([omega]x)' Jr(r) dr + Jr(omega) domega).
+  const Eigen::Matrix3d Ko = skew(omega);
+  const Eigen::Matrix3d Ko2 = Ko * Ko;
+  const Eigen::Matrix3d step_rotation = polynomial(Ko, Ko2, co.a, co.b);
+  const Eigen::Matrix3d jr_omega = polynomial(Ko, Ko2, -co.b, co.c);
+  const Eigen::Vector3d r_next = x_next.tail<3>();
+  const RotationCoefficients cn = rotation_coefficients(r_next.squaredNorm());
+  // Jr^-1 = I + K/2 + e K^2, e = 1/th^2 - (1 + cos th)/(2 th sin th) = (b - 2c)/(2a).
+  const Eigen::Matrix3d Kn = skew(r_next);
+  const Eigen::Matrix3d jr_inverse = polynomial(Kn, Kn * Kn, 0.5, (cn.b - 2.0 * cn.c) / (2.0 * cn.a));
+  fx.bottomRightCorner<3, 3>().noalias() = jr_inverse * (step_rotation.transpose() * jr);
+  fu.bottomRows<3>().noalias() = jr_inverse * (jr_omega * domega);
+}
+
+void NeedleDynamics::step(int,
+                          const Eigen::Ref<const Eigen::VectorXd>& x,
+                          const Eigen::Ref<const Eigen::VectorXd>& u,
+                          Eigen::Ref<Eigen::VectorXd> x_next) const {
+  const Eigen::Matrix<double, 6, 1> xs = x;
+  const Eigen::Vector3d us = u;
+  Eigen::Matrix<double, 6, 1> next;
+  model_(xs, us, next);
+  x_next = next;
+}
+
+void NeedleDynamics::linearize(int,
+                               const Eigen::Ref<const Eigen::VectorXd>& x,
+                               const Eigen::Ref<const Eigen::VectorXd>& u,
+                               Eigen::Ref<Eigen::VectorXd> x_next,
+                               Eigen::Ref<Eigen::MatrixXd> fx,
+                               Eigen::Ref<Eigen::MatrixXd> fu) const {
+  const Eigen::Matrix<double, 6, 1> xs = x;
+  const Eigen::Vector3d us = u;
+  Eigen::Matrix<double, 6, 1> next;
+  Eigen::Matrix<double, 6, 6> a;
+  Eigen::Matrix<double, 6, 3> b;
+  model_.linearize(xs, us, next, a, b);
+  x_next = next;
+  fx = a;
+  fu = b;
+}
 
 ocp::Problem NeedleTask::problem() const {
   Eigen::VectorXd x0(6);
@@ -86,8 +227,13 @@ ocp::Problem NeedleTask::problem() const {
   ocp::Cost terminal;
   terminal.set_smooth(std::move(terminal_quadratic));
 
-  return ocp::Problem(horizon, x0, ocp::make_autodiff_dynamics<6, 3>(NeedleModel{dt}),
-                      std::move(stage), std::move(terminal));
+  std::unique_ptr<ocp::Dynamics> dynamics;
+  if (analytic_jacobians) {
+    dynamics = std::make_unique<NeedleDynamics>(NeedleModel{dt});
+  } else {
+    dynamics = ocp::make_autodiff_dynamics<6, 3>(NeedleModel{dt});
+  }
+  return ocp::Problem(horizon, x0, std::move(dynamics), std::move(stage), std::move(terminal));
 }
 
 ocp::ControlTrajectory NeedleTask::initial_controls() const {

@@ -8,7 +8,9 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <memory>
 
+#include "tron/ocp/dynamics.hpp"
 #include "tron/ocp/problem.hpp"
 #include "tron/solvers/admm.hpp"
 #include "tron/solvers/ilqr.hpp"
@@ -22,8 +24,9 @@ namespace tron::experiments {
 /// V the SE(3) left Jacobian. Rotations are composed as unit quaternions and mapped back to
 /// the rotation vector (angle in [0, pi]); every function of an angle is written in its square
 /// with a Taylor branch near 0, so values and derivatives stay exact at zero rotation.
-/// Scalar-templated so that automatic differentiation gives the Jacobians.
-/// Use with ocp::make_autodiff_dynamics<6, 3>(NeedleModel{dt}).
+/// Scalar-templated so that automatic differentiation gives the Jacobians
+/// (ocp::make_autodiff_dynamics<6, 3>(NeedleModel{dt})); linearize() gives the same Jacobians
+/// in closed form, about ten times cheaper (NeedleDynamics uses it).
 struct NeedleModel {
   double dt = 0.1;
 
@@ -31,6 +34,45 @@ struct NeedleModel {
   void operator()(const Eigen::Matrix<Scalar, 6, 1>& x,
                   const Eigen::Matrix<Scalar, 3, 1>& u,
                   Eigen::Matrix<Scalar, 6, 1>& x_next) const;
+
+  /// x_next = F(x, u) (the double instance of operator()) and the analytic Jacobians
+  ///   dp'/dp = I,  dp'/dr = -R [dp]x Jr(r),  dp'/du = R d(dp)/du,
+  ///   dr'/dr = Jr(r')^-1 exp([w dt]x)' Jr(r),  dr'/du = Jr(r')^-1 Jr(w dt) d(w dt)/du,
+  /// with R = exp([r]x), Jr the right Jacobian of SO(3)'s exponential
+  /// (exp(r + d) = exp(r) exp(Jr(r) d) to first order) and dp = V(w dt) (0, 0, v dt) the step's
+  /// translation. Singular only where the rotation vector is: at the angle |r'| = pi.
+  void linearize(const Eigen::Matrix<double, 6, 1>& x,
+                 const Eigen::Vector3d& u,
+                 Eigen::Matrix<double, 6, 1>& x_next,
+                 Eigen::Matrix<double, 6, 6>& fx,
+                 Eigen::Matrix<double, 6, 3>& fu) const;
+};
+
+/// The needle as ocp::Dynamics with NeedleModel::linearize()'s analytic Jacobians (an analytic
+/// override of the autodiff path: the Dynamics interface implemented directly).
+class NeedleDynamics final : public ocp::Dynamics {
+ public:
+  explicit NeedleDynamics(NeedleModel model = NeedleModel()) : model_(model) {}
+
+  int state_dim() const override { return 6; }
+  int control_dim() const override { return 3; }
+  void step(int t,
+            const Eigen::Ref<const Eigen::VectorXd>& x,
+            const Eigen::Ref<const Eigen::VectorXd>& u,
+            Eigen::Ref<Eigen::VectorXd> x_next) const override;
+  void linearize(int t,
+                 const Eigen::Ref<const Eigen::VectorXd>& x,
+                 const Eigen::Ref<const Eigen::VectorXd>& u,
+                 Eigen::Ref<Eigen::VectorXd> x_next,
+                 Eigen::Ref<Eigen::MatrixXd> fx,
+                 Eigen::Ref<Eigen::MatrixXd> fu) const override;
+  std::unique_ptr<ocp::Dynamics> clone() const override {
+    return std::make_unique<NeedleDynamics>(*this);
+  }
+  const NeedleModel& model() const { return model_; }
+
+ private:
+  NeedleModel model_;
 };
 
 /// The needle task with EXPERIMENTS.md's settings; `iterations` may be lowered for tests.
@@ -57,6 +99,9 @@ struct NeedleTask {
   /// Inner iLQR iterations per dual update at most (the early outer iterations do not need a
   /// converged inner solve).
   int tron_max_inner_iterations = 20;
+  /// The dynamics' Jacobians in closed form (NeedleDynamics); false: by automatic
+  /// differentiation of NeedleModel (the same values to rounding, about ten times the work).
+  bool analytic_jacobians = true;
 
   /// min sum_{t<T} [ 1/2 (u-ubar)'R(u-ubar) + 10|w_t| ] + sum_{0<t<T} B(p_t)
   ///     + 1/2 (x_T - g)'Q(x_T - g),  Q = 100 I, R = diag(1.5, 0.5, 1), ubar = (0.9, 0, 1),

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
 // The needle's closed-form SE(3) step against a matrix exponential of the twist computed by
-// scaling and squaring, and its autodiff Jacobians against central differences (also at zero
-// rotation, where the series branches are used).
+// scaling and squaring, and its autodiff and analytic Jacobians against central differences
+// and each other (also at zero rotation, where the series branches are used).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <random>
 
 #include "experiments/needle.hpp"
@@ -130,6 +131,72 @@ TEST(NeedleModel, JacobiansMatchCentralDifferences) {
     EXPECT_TRUE(fx_check.ok) << fx_check.log;
     EXPECT_TRUE(fu_check.ok) << fu_check.log;
   }
+}
+
+// The closed-form Jacobians of NeedleModel::linearize (through NeedleDynamics, as the solvers
+// call them) against central differences of the step and against automatic differentiation.
+TEST(NeedleModel, AnalyticJacobiansMatchDifferencesAndAutodiff) {
+  const NeedleModel model;
+  const NeedleDynamics analytic(model);
+  const auto autodiff = ocp::make_autodiff_dynamics<6, 3>(model);
+  auto points = sample_points();
+  // Rotations near the identity on both sides of the series switch (th^2 = 1e-2), a large
+  // step rotation, and a state whose rotation vector is longer than pi.
+  Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();
+  x.tail<3>() << 0.0999, 0.0, 0.0;
+  points.push_back({x, Eigen::Vector3d(0.9, 0.0, 1.001)});
+  points.push_back({x, Eigen::Vector3d(0.9, 1.0001, 0.0)});
+  x.tail<3>() << 0.06, -0.08, 0.0;
+  points.push_back({x, Eigen::Vector3d(1.0, 0.99, 0.2)});
+  x.tail<3>() << 2.0, -2.0, 1.5;
+  points.push_back({x, Eigen::Vector3d(1.5, 10.0, -3.0)});
+  int compared = 0;
+  for (const auto& [xp, up] : points) {
+    Eigen::VectorXd next(6), next_ad(6);
+    Eigen::MatrixXd fx(6, 6), fu(6, 3), fx_ad(6, 6), fu_ad(6, 3);
+    analytic.linearize(0, xp, up, next, fx, fu);
+    autodiff->linearize(0, xp, up, next_ad, fx_ad, fu_ad);
+    EXPECT_EQ((next - step(model, xp, up)).norm(), 0.0);
+    Eigen::VectorXd stepped(6);
+    analytic.step(0, xp, up, stepped);
+    EXPECT_EQ((stepped - next).norm(), 0.0);
+    // Near the angle pi of r' the log map's Jacobian grows like 1/sin: compare relatively.
+    const double scale = std::max(1.0, fx_ad.lpNorm<Eigen::Infinity>());
+    EXPECT_LT((fx - fx_ad).lpNorm<Eigen::Infinity>(), 1e-11 * scale)
+        << "x = " << xp.transpose() << ", u = " << up.transpose() << "\n" << fx << "\n" << fx_ad;
+    EXPECT_LT((fu - fu_ad).lpNorm<Eigen::Infinity>(), 1e-11 * scale)
+        << "x = " << xp.transpose() << ", u = " << up.transpose() << "\n" << fu << "\n" << fu_ad;
+    const Eigen::VectorXd xd = xp, ud = up;
+    auto fx_check = testing::check_jacobian(
+        [&](const Eigen::VectorXd& xv) { return Eigen::VectorXd(step(model, xv, up)); }, fx, xd,
+        "fx");
+    auto fu_check = testing::check_jacobian(
+        [&](const Eigen::VectorXd& uv) { return Eigen::VectorXd(step(model, xp, uv)); }, fu, ud,
+        "fu");
+    EXPECT_TRUE(fx_check.ok) << fx_check.log;
+    EXPECT_TRUE(fu_check.ok) << fu_check.log;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 26);
+}
+
+TEST(NeedleModel, TaskUsesAnalyticJacobiansUnlessAskedForAutodiff) {
+  NeedleTask task;
+  Eigen::VectorXd x(6);
+  x << 0.3, -0.7, 1.9, 0.2, -0.4, 0.1;
+  const Eigen::Vector3d u(0.8, 0.3, 0.9);
+  Eigen::VectorXd next(6), next_ad(6);
+  Eigen::MatrixXd fx(6, 6), fu(6, 3), fx_ad(6, 6), fu_ad(6, 3);
+  const ocp::Problem analytic = task.problem();
+  EXPECT_NE(dynamic_cast<const NeedleDynamics*>(&analytic.dynamics()), nullptr);
+  analytic.dynamics().linearize(0, x, u, next, fx, fu);
+  task.analytic_jacobians = false;
+  const ocp::Problem autodiff = task.problem();
+  EXPECT_EQ(dynamic_cast<const NeedleDynamics*>(&autodiff.dynamics()), nullptr);
+  autodiff.dynamics().linearize(0, x, u, next_ad, fx_ad, fu_ad);
+  EXPECT_EQ((next - next_ad).norm(), 0.0);
+  EXPECT_LT((fx - fx_ad).lpNorm<Eigen::Infinity>(), 1e-12);
+  EXPECT_LT((fu - fu_ad).lpNorm<Eigen::Infinity>(), 1e-12);
 }
 
 TEST(NeedleModel, SeriesAndClosedFormsAgreeAtTheirSwitch) {
