@@ -92,6 +92,51 @@ void admm_task(benchmark::State& state) {
   state.SetLabel(label);
 }
 
+// The needle with autodiff Jacobians of NeedleModel instead of NeedleDynamics' closed forms.
+void needle_tron_autodiff(benchmark::State& state) {
+  experiments::NeedleTask task;
+  task.analytic_jacobians = false;
+  const ocp::Problem problem = task.problem();
+  solvers::TronIlqr solver(problem, task.tron_options());
+  const ocp::ControlTrajectory u0 = task.initial_controls();
+  solvers::TrajectoryResult r;
+  for (auto _ : state) {
+    solver.solve(u0, r);
+    keep(r.objective);
+  }
+  if (!consistent(problem, r, state)) return;
+  char label[128];
+  std::snprintf(label, sizeof(label), "objective %.8g, %d outer / %d inner", r.objective,
+                r.iterations, r.inner_iterations);
+  state.SetLabel(label);
+}
+
+// One linearisation of the needle's dynamics per step along the initial rollout (100 steps
+// per benchmark iteration): argument 1 = analytic (NeedleDynamics), 0 = autodiff.
+void needle_linearize(benchmark::State& state) {
+  experiments::NeedleTask task;
+  task.analytic_jacobians = state.range(0) != 0;
+  const ocp::Problem problem = task.problem();
+  ocp::ControlTrajectory u = task.initial_controls();
+  for (int t = 0; t < task.horizon; ++t) {  // some spin and curvature: every branch is general
+    u(1, t) = 0.5 * std::sin(0.1 * t);
+    u(2, t) = 0.8;
+  }
+  ocp::StateTrajectory x;
+  problem.rollout(u, x);
+  Eigen::VectorXd next(6);
+  Eigen::MatrixXd fx(6, 6), fu(6, 3);
+  const ocp::Dynamics& dynamics = problem.dynamics();
+  for (auto _ : state) {
+    for (int t = 0; t < task.horizon; ++t) {
+      dynamics.linearize(t, x.col(t), u.col(t), next, fx, fu);
+      benchmark::DoNotOptimize(fx.data());
+      benchmark::DoNotOptimize(fu.data());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * task.horizon);
+}
+
 using experiments::DiffDriveTask;
 using experiments::NeedleTask;
 using experiments::SatelliteTask;
@@ -99,6 +144,8 @@ using experiments::SatelliteTask;
 BENCHMARK_TEMPLATE(tron_task, DiffDriveTask)->Name("Experiments/DiffDrive/tron")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(tron_task, NeedleTask)->Name("Experiments/Needle/tron")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(tron_task, SatelliteTask)->Name("Experiments/Satellite/tron")->Unit(benchmark::kMillisecond);
+BENCHMARK(needle_tron_autodiff)->Name("Experiments/Needle/tron_autodiff")->Unit(benchmark::kMillisecond);
+BENCHMARK(needle_linearize)->Name("Experiments/Needle/linearize")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(ilqr_task, DiffDriveTask)->Name("Experiments/DiffDrive/ilqr")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(ilqr_task, NeedleTask)->Name("Experiments/Needle/ilqr")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(ilqr_task, SatelliteTask)->Name("Experiments/Satellite/ilqr")->Unit(benchmark::kMillisecond);

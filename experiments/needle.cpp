@@ -18,6 +18,7 @@ namespace {
 const Eigen::Vector3d kNominalControl(0.9, 0.0, 1.0);
 const Eigen::Vector3d kControlWeight(1.5, 0.5, 1.0);  // R = diag(...)
 constexpr double kBox = 3.0;                          // the barrier keeps |p_i| < 3
+const double kExpMinusBox = std::exp(-kBox);
 
 // 1/2 (u - ubar)'R(u - ubar) + [t > 0] sum_i exp(-(p_i + 3)) + exp(-(3 - p_i)).
 class NeedleStageCost final : public ocp::SmoothCost {
@@ -31,7 +32,10 @@ class NeedleStageCost final : public ocp::SmoothCost {
       f += 0.5 * kControlWeight(i) * du * du;
     }
     if (t > 0) {
-      for (int i = 0; i < 3; ++i) f += std::exp(-(x(i) + kBox)) + std::exp(-(kBox - x(i)));
+      for (int i = 0; i < 3; ++i) {
+        const double e = std::exp(-x(i));
+        f += kExpMinusBox * (e + 1.0 / e);
+      }
     }
     return f;
   }
@@ -53,8 +57,9 @@ class NeedleStageCost final : public ocp::SmoothCost {
     }
     if (t > 0) {
       for (int i = 0; i < 3; ++i) {
-        const double lower = std::exp(-(x(i) + kBox));
-        const double upper = std::exp(-(kBox - x(i)));
+        const double e = std::exp(-x(i));  // one exp: the two walls are e^-3 e^(-+p)
+        const double lower = kExpMinusBox * e;
+        const double upper = kExpMinusBox / e;
         f += lower + upper;
         lx(i) += upper - lower;
         lxx(i, i) += upper + lower;
@@ -85,9 +90,9 @@ RotationCoefficients rotation_coefficients(double t2) {
                 t2 * (1.0 / 120.0 - t2 * (1.0 / 5040.0 - t2 * (1.0 / 362880.0 - t2 / 39916800.0)))};
   }
   const double th = std::sqrt(t2);
-  const double s = std::sin(th);
-  const double half = std::sin(0.5 * th);
-  return {s / th, 2.0 * half * half / t2, (th - s) / (t2 * th)};
+  const double sh = std::sin(0.5 * th), ch = std::cos(0.5 * th);  // one sincos
+  const double s = 2.0 * sh * ch;
+  return {s / th, 2.0 * sh * sh / t2, (th - s) / (t2 * th)};
 }
 
 // db/d(th^2) = (a - 2b)/(2 th^2) and dc/d(th^2) = (b - 3c)/(2 th^2).
@@ -101,22 +106,90 @@ void coefficient_slopes(double t2, const RotationCoefficients& k, double& db, do
   }
 }
 
-Eigen::Vector3d cross3(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return detail::cross<double>(a, b);
-}
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d K;
-  K << 0.0, -v(2), v(1), v(2), 0.0, -v(0), -v(1), v(0), 0.0;
-  return K;
-}
-
-// I + alpha K + beta K^2.
-Eigen::Matrix3d polynomial(const Eigen::Matrix3d& K, const Eigen::Matrix3d& K2, double alpha,
-                           double beta) {
-  Eigen::Matrix3d M = alpha * K + beta * K2;
-  M.diagonal().array() += 1.0;
+// I + alpha [r]x + beta [r]x^2, with [r]x^2 = r r' - |r|^2 I.
+Eigen::Matrix3d polynomial(const Eigen::Vector3d& r, double r2, double alpha, double beta) {
+  Eigen::Matrix3d M;
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 3; ++i) M(i, j) = beta * r(i) * r(j);
+    M(j, j) += 1.0 - beta * r2;
+  }
+  M(0, 1) -= alpha * r(2);
+  M(0, 2) += alpha * r(1);
+  M(1, 0) += alpha * r(2);
+  M(1, 2) -= alpha * r(0);
+  M(2, 0) -= alpha * r(1);
+  M(2, 1) += alpha * r(0);
   return M;
+}
+
+// The Jacobians of NeedleModel::linearize, written straight into the caller's storage (fixed
+// or runtime-size: NeedleDynamics passes the solver's blocks, no copies).
+template <class FX, class FU>
+void needle_jacobians(double dt,
+                      const Eigen::Matrix<double, 6, 1>& x,
+                      const Eigen::Vector3d& u,
+                      const Eigen::Vector3d& r_next,
+                      FX& fx,
+                      FU& fu) {
+  const double v = u(0), w = u(1), k = u(2);
+
+  // The current orientation R = exp([r]x) and its right Jacobian.
+  const Eigen::Vector3d r = x.tail<3>();
+  const double r2 = r.squaredNorm();
+  const RotationCoefficients cr = rotation_coefficients(r2);
+  const Eigen::Matrix3d R = polynomial(r, r2, cr.a, cr.b);
+  const Eigen::Matrix3d jr = polynomial(r, r2, -cr.b, cr.c);
+
+  // The step: rotation omega = (o0, 0, o2) = (v k, 0, w) dt, translation l = (0, 0, L),
+  // L = v dt, and dp = V(omega) l = l + b omega x l + c omega x (omega x l)
+  //                              = (c o0 o2 L, -b o0 L, L (1 - c o0^2)).
+  const double o0 = v * k * dt, o2 = w * dt, L = v * dt;
+  const double a2 = o0 * o0 + o2 * o2;
+  const RotationCoefficients co = rotation_coefficients(a2);
+  double db, dc;
+  coefficient_slopes(a2, co, db, dc);
+  const Eigen::Vector3d dp(co.c * o0 * o2 * L, -co.b * o0 * L, L * (1.0 - co.c * o0 * o0));
+  // d(dp)/d(o0, o2, L), b and c depending on a2 = o0^2 + o2^2.
+  Eigen::Matrix3d d_dp;
+  d_dp << L * o2 * (co.c + 2.0 * o0 * o0 * dc), L * o0 * (co.c + 2.0 * o2 * o2 * dc),
+      co.c * o0 * o2,  //
+      -L * (co.b + 2.0 * o0 * o0 * db), -2.0 * L * o0 * o2 * db, -co.b * o0,  //
+      -2.0 * L * o0 * (co.c + o0 * o0 * dc), -2.0 * L * o0 * o0 * o2 * dc,
+      1.0 - co.c * o0 * o0;
+  // d(o0, o2, L)/d(v, w, k) = [[k dt, 0, v dt], [0, dt, 0], [dt, 0, 0]].
+  Eigen::Matrix3d ddp;
+  ddp.col(0) = (k * dt) * d_dp.col(0) + dt * d_dp.col(2);
+  ddp.col(1) = dt * d_dp.col(1);
+  ddp.col(2) = (v * dt) * d_dp.col(0);
+
+  // p' = p + R dp: dp'/dr = -R [dp]x Jr(r) (R(r + d) = R exp([Jr d]x)), dp'/du = R d(dp)/du.
+  Eigen::Matrix3d minus_R_dp;  // -R [dp]x, column j = R (e_j x dp)
+  minus_R_dp.col(0) = R.col(2) * dp(1) - R.col(1) * dp(2);
+  minus_R_dp.col(1) = R.col(0) * dp(2) - R.col(2) * dp(0);
+  minus_R_dp.col(2) = R.col(1) * dp(0) - R.col(0) * dp(1);
+  fx.template topLeftCorner<3, 3>().setIdentity();
+  fx.template block<3, 3>(0, 3).noalias() = minus_R_dp * jr;
+  fu.template topRows<3>().noalias() = R * ddp;
+
+  // r' = log(exp([r]x) exp([omega]x)):
+  //   dr' = Jr(r')^-1 (exp([omega]x)' Jr(r) dr + Jr(omega) domega).
+  const Eigen::Vector3d omega(o0, 0.0, o2);
+  const Eigen::Matrix3d step_rotation = polynomial(omega, a2, co.a, co.b);
+  const Eigen::Matrix3d jr_omega = polynomial(omega, a2, -co.b, co.c);
+  const double n2 = r_next.squaredNorm();
+  const RotationCoefficients cn = rotation_coefficients(n2);
+  // Jr^-1 = I + K/2 + e K^2, e = 1/th^2 - (1 + cos th)/(2 th sin th) = (b - 2c)/(2a).
+  const Eigen::Matrix3d jr_inverse = polynomial(r_next, n2, 0.5, (cn.b - 2.0 * cn.c) / (2.0 * cn.a));
+  Eigen::Matrix3d rotation_part;
+  rotation_part.noalias() = step_rotation.transpose() * jr;
+  fx.template bottomLeftCorner<3, 3>().setZero();
+  fx.template bottomRightCorner<3, 3>().noalias() = jr_inverse * rotation_part;
+  // Jr(omega) d(omega)/du: d(omega)/du = [[k dt, 0, v dt], [0, 0, 0], [0, dt, 0]].
+  Eigen::Matrix3d jr_domega;
+  jr_domega.col(0) = (k * dt) * jr_omega.col(0);
+  jr_domega.col(1) = dt * jr_omega.col(2);
+  jr_domega.col(2) = (v * dt) * jr_omega.col(0);
+  fu.template bottomRows<3>().noalias() = jr_inverse * jr_domega;
 }
 
 }  // namespace
@@ -127,60 +200,7 @@ void NeedleModel::linearize(const Eigen::Matrix<double, 6, 1>& x,
                             Eigen::Matrix<double, 6, 6>& fx,
                             Eigen::Matrix<double, 6, 3>& fu) const {
   (*this)(x, u, x_next);
-  const double v = u(0), w = u(1), k = u(2);
-
-  // The current orientation R = exp([r]x) and its right Jacobian.
-  const Eigen::Vector3d r = x.tail<3>();
-  const RotationCoefficients cr = rotation_coefficients(r.squaredNorm());
-  const Eigen::Matrix3d K = skew(r);
-  const Eigen::Matrix3d K2 = K * K;
-  const Eigen::Matrix3d R = polynomial(K, K2, cr.a, cr.b);
-  const Eigen::Matrix3d jr = polynomial(K, K2, -cr.b, cr.c);
-
-  // The step's rotation omega = w dt (angular (v k, 0, w) dt), translation l = (0, 0, v dt),
-  // dp = V(omega) l = l + b omega x l + c omega x (omega x l).
-  const Eigen::Vector3d omega(v * k * dt, 0.0, w * dt);
-  const Eigen::Vector3d l(0.0, 0.0, v * dt);
-  const double a2 = omega.squaredNorm();
-  const RotationCoefficients co = rotation_coefficients(a2);
-  double db, dc;
-  coefficient_slopes(a2, co, db, dc);
-  const Eigen::Vector3d wl = cross3(omega, l);
-  const Eigen::Vector3d wwl = cross3(omega, wl);
-  const Eigen::Vector3d dp = l + co.b * wl + co.c * wwl;
-
-  // d omega / du and d l / du (columns v, w, k).
-  Eigen::Matrix3d domega = Eigen::Matrix3d::Zero();
-  domega(0, 0) = k * dt;
-  domega(2, 1) = dt;
-  domega(0, 2) = v * dt;
-  Eigen::Matrix3d ddp;  // d(dp)/du
-  for (int j = 0; j < 3; ++j) {
-    const Eigen::Vector3d dw = domega.col(j);
-    const Eigen::Vector3d dl(0.0, 0.0, j == 0 ? dt : 0.0);
-    const Eigen::Vector3d dwl = cross3(dw, l) + cross3(omega, dl);
-    const Eigen::Vector3d dwwl = cross3(dw, wl) + cross3(omega, dwl);
-    const double da2 = 2.0 * omega.dot(dw);
-    ddp.col(j) = dl + (db * da2) * wl + co.b * dwl + (dc * da2) * wwl + co.c * dwwl;
-  }
-
-  fx.setZero();
-  fx.topLeftCorner<3, 3>().setIdentity();
-  fx.block<3, 3>(0, 3).noalias() = -(R * skew(dp)) * jr;
-  fu.topRows<3>().noalias() = R * ddp;
-
-  // r' = log(exp([r]x) exp([omega]x)): dr' = Jr(r')^-1 (exp([omega]x)' Jr(r) dr + Jr(omega) domega).
-  const Eigen::Matrix3d Ko = skew(omega);
-  const Eigen::Matrix3d Ko2 = Ko * Ko;
-  const Eigen::Matrix3d step_rotation = polynomial(Ko, Ko2, co.a, co.b);
-  const Eigen::Matrix3d jr_omega = polynomial(Ko, Ko2, -co.b, co.c);
-  const Eigen::Vector3d r_next = x_next.tail<3>();
-  const RotationCoefficients cn = rotation_coefficients(r_next.squaredNorm());
-  // Jr^-1 = I + K/2 + e K^2, e = 1/th^2 - (1 + cos th)/(2 th sin th) = (b - 2c)/(2a).
-  const Eigen::Matrix3d Kn = skew(r_next);
-  const Eigen::Matrix3d jr_inverse = polynomial(Kn, Kn * Kn, 0.5, (cn.b - 2.0 * cn.c) / (2.0 * cn.a));
-  fx.bottomRightCorner<3, 3>().noalias() = jr_inverse * (step_rotation.transpose() * jr);
-  fu.bottomRows<3>().noalias() = jr_inverse * (jr_omega * domega);
+  needle_jacobians(dt, x, u, Eigen::Vector3d(x_next.tail<3>()), fx, fu);
 }
 
 void NeedleDynamics::step(int,
@@ -203,12 +223,9 @@ void NeedleDynamics::linearize(int,
   const Eigen::Matrix<double, 6, 1> xs = x;
   const Eigen::Vector3d us = u;
   Eigen::Matrix<double, 6, 1> next;
-  Eigen::Matrix<double, 6, 6> a;
-  Eigen::Matrix<double, 6, 3> b;
-  model_.linearize(xs, us, next, a, b);
+  model_(xs, us, next);
   x_next = next;
-  fx = a;
-  fu = b;
+  needle_jacobians(model_.dt, xs, us, Eigen::Vector3d(next.tail<3>()), fx, fu);
 }
 
 ocp::Problem NeedleTask::problem() const {

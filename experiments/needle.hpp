@@ -85,7 +85,10 @@ struct NeedleTask {
   double admm_rho = 100.0;
   /// The paper's fixed eta (EXPERIMENTS.md), used by paper_tron_options().
   double tron_paper_eta = 0.3;
-  double tron_eta = 0.3;
+  /// TRON's first eta. 0.2 rather than the paper's 0.3: 247 instead of 266 inner iterations
+  /// (docs/benchmarks.md, "Needle"), and it ends at the better of the two local optima the
+  /// schedules reach (128.697 instead of 128.836, 96 zeros either way).
+  double tron_eta = 0.2;
   /// eta_{k+1} = max(tron_eta_min, tron_eta_decrease * eta_k). The paper keeps eta fixed
   /// (tron_eta_decrease = 1); a geometric decrease (Algorithm 1's schedule) is the default here
   /// because with eta fixed the iteration budget ends with near-zeros at 1e-7 instead of exact
@@ -97,8 +100,9 @@ struct NeedleTask {
   /// budget polishing digits that the task does not report.
   double tron_stationarity_tolerance = 1e-6;
   /// Inner iLQR iterations per dual update at most (the early outer iterations do not need a
-  /// converged inner solve).
-  int tron_max_inner_iterations = 20;
+  /// converged inner solve). With tron_eta = 0.2: caps 22-30 take 241-247 inner iterations
+  /// (11 dual updates), 20 takes 268 (15), 35 takes 267.
+  int tron_max_inner_iterations = 25;
   /// The dynamics' Jacobians in closed form (NeedleDynamics); false: by automatic
   /// differentiation of NeedleModel (the same values to rounding, about ten times the work).
   bool analytic_jacobians = true;
@@ -110,7 +114,7 @@ struct NeedleTask {
   ocp::Problem problem() const;
   /// (0.45, 0, 0) at every step.
   ocp::ControlTrajectory initial_controls() const;
-  /// Duals (0.55, 0.45), eta from 0.3 (schedule above), `iterations` outer iterations.
+  /// Duals (0.55, 0.45), eta from tron_eta (schedule above), `iterations` outer iterations.
   solvers::TronIlqrOptions tron_options() const;
   /// The paper's own TRON setting: tron_options() with eta fixed at tron_paper_eta.
   solvers::TronIlqrOptions paper_tron_options() const;
