@@ -137,6 +137,37 @@ void needle_linearize(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * task.horizon);
 }
 
+// NeedleModel::add_second_order (sum_i lambda_i d2F_i, what DDP would add) per step along the
+// same trajectory as needle_linearize, lambda = ones (100 steps per benchmark iteration).
+void needle_second_order(benchmark::State& state) {
+  const experiments::NeedleTask task;
+  const ocp::Problem problem = task.problem();
+  ocp::ControlTrajectory u = task.initial_controls();
+  for (int t = 0; t < task.horizon; ++t) {
+    u(1, t) = 0.5 * std::sin(0.1 * t);
+    u(2, t) = 0.8;
+  }
+  ocp::StateTrajectory x;
+  problem.rollout(u, x);
+  const experiments::NeedleModel model{task.dt};
+  const Eigen::Matrix<double, 6, 1> lambda = Eigen::Matrix<double, 6, 1>::Ones();
+  Eigen::Matrix<double, 6, 6> hxx;
+  Eigen::Matrix<double, 3, 6> hux;
+  Eigen::Matrix3d huu;
+  for (auto _ : state) {
+    hxx.setZero();
+    hux.setZero();
+    huu.setZero();
+    for (int t = 0; t < task.horizon; ++t) {
+      model.add_second_order(x.col(t), u.col(t), lambda, hxx, hux, huu);
+    }
+    benchmark::DoNotOptimize(hxx.data());
+    benchmark::DoNotOptimize(hux.data());
+    benchmark::DoNotOptimize(huu.data());
+  }
+  state.SetItemsProcessed(state.iterations() * task.horizon);
+}
+
 using experiments::DiffDriveTask;
 using experiments::NeedleTask;
 using experiments::SatelliteTask;
@@ -146,6 +177,7 @@ BENCHMARK_TEMPLATE(tron_task, NeedleTask)->Name("Experiments/Needle/tron")->Unit
 BENCHMARK_TEMPLATE(tron_task, SatelliteTask)->Name("Experiments/Satellite/tron")->Unit(benchmark::kMillisecond);
 BENCHMARK(needle_tron_autodiff)->Name("Experiments/Needle/tron_autodiff")->Unit(benchmark::kMillisecond);
 BENCHMARK(needle_linearize)->Name("Experiments/Needle/linearize")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+BENCHMARK(needle_second_order)->Name("Experiments/Needle/second_order")->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(ilqr_task, DiffDriveTask)->Name("Experiments/DiffDrive/ilqr")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(ilqr_task, NeedleTask)->Name("Experiments/Needle/ilqr")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(ilqr_task, SatelliteTask)->Name("Experiments/Satellite/ilqr")->Unit(benchmark::kMillisecond);

@@ -78,25 +78,37 @@ class NeedleStageCost final : public ocp::SmoothCost {
 //   exp([r]x) = I + a K + b K^2,  Jr(r) = I - b K + c K^2,  K = [r]x,
 // and, for the step's own rotation, db/d(th^2) and dc/d(th^2). Series in th^2 below 1e-2
 // (truncation error below 1e-17 there; the closed forms lose at most 1e-13 relative above).
+// Templated on the scalar (double, or a forward-mode dual for NeedleModel::add_second_order).
+template <typename S>
+using Vec3 = Eigen::Matrix<S, 3, 1>;
+template <typename S>
+using Mat3 = Eigen::Matrix<S, 3, 3>;
+
+template <typename S>
 struct RotationCoefficients {
-  double a, b, c;
+  S a, b, c;
 };
 
-RotationCoefficients rotation_coefficients(double t2) {
+template <typename S>
+RotationCoefficients<S> rotation_coefficients(const S& t2) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
   if (t2 < 1e-2) {
-    return {1.0 - t2 * (1.0 / 6.0 - t2 * (1.0 / 120.0 - t2 * (1.0 / 5040.0 - t2 / 362880.0))),
-            0.5 - t2 * (1.0 / 24.0 - t2 * (1.0 / 720.0 - t2 * (1.0 / 40320.0 - t2 / 3628800.0))),
-            1.0 / 6.0 -
-                t2 * (1.0 / 120.0 - t2 * (1.0 / 5040.0 - t2 * (1.0 / 362880.0 - t2 / 39916800.0)))};
+    return {S(1.0 - t2 * (1.0 / 6.0 - t2 * (1.0 / 120.0 - t2 * (1.0 / 5040.0 - t2 / 362880.0)))),
+            S(0.5 - t2 * (1.0 / 24.0 - t2 * (1.0 / 720.0 - t2 * (1.0 / 40320.0 - t2 / 3628800.0)))),
+            S(1.0 / 6.0 -
+              t2 * (1.0 / 120.0 - t2 * (1.0 / 5040.0 - t2 * (1.0 / 362880.0 - t2 / 39916800.0))))};
   }
-  const double th = std::sqrt(t2);
-  const double sh = std::sin(0.5 * th), ch = std::cos(0.5 * th);  // one sincos
-  const double s = 2.0 * sh * ch;
-  return {s / th, 2.0 * sh * sh / t2, (th - s) / (t2 * th)};
+  const S th = sqrt(t2);
+  const S sh = sin(0.5 * th), ch = cos(0.5 * th);  // one sincos
+  const S s = 2.0 * sh * ch;
+  return {S(s / th), S(2.0 * sh * sh / t2), S((th - s) / (t2 * th))};
 }
 
 // db/d(th^2) = (a - 2b)/(2 th^2) and dc/d(th^2) = (b - 3c)/(2 th^2).
-void coefficient_slopes(double t2, const RotationCoefficients& k, double& db, double& dc) {
+template <typename S>
+void coefficient_slopes(const S& t2, const RotationCoefficients<S>& k, S& db, S& dc) {
   if (t2 < 1e-2) {
     db = -1.0 / 24.0 + t2 * (2.0 / 720.0 - t2 * (3.0 / 40320.0 - t2 * (4.0 / 3628800.0)));
     dc = -1.0 / 120.0 + t2 * (2.0 / 5040.0 - t2 * (3.0 / 362880.0 - t2 * (4.0 / 39916800.0)));
@@ -107,8 +119,9 @@ void coefficient_slopes(double t2, const RotationCoefficients& k, double& db, do
 }
 
 // I + alpha [r]x + beta [r]x^2, with [r]x^2 = r r' - |r|^2 I.
-Eigen::Matrix3d polynomial(const Eigen::Vector3d& r, double r2, double alpha, double beta) {
-  Eigen::Matrix3d M;
+template <typename S>
+Mat3<S> polynomial(const Vec3<S>& r, const S& r2, const S& alpha, const S& beta) {
+  Mat3<S> M;
   for (int j = 0; j < 3; ++j) {
     for (int i = 0; i < 3; ++i) M(i, j) = beta * r(i) * r(j);
     M(j, j) += 1.0 - beta * r2;
@@ -124,46 +137,46 @@ Eigen::Matrix3d polynomial(const Eigen::Vector3d& r, double r2, double alpha, do
 
 // The Jacobians of NeedleModel::linearize, written straight into the caller's storage (fixed
 // or runtime-size: NeedleDynamics passes the solver's blocks, no copies).
-template <class FX, class FU>
+template <typename S, class FX, class FU>
 void needle_jacobians(double dt,
-                      const Eigen::Matrix<double, 6, 1>& x,
-                      const Eigen::Vector3d& u,
-                      const Eigen::Vector3d& r_next,
+                      const Eigen::Matrix<S, 6, 1>& x,
+                      const Vec3<S>& u,
+                      const Vec3<S>& r_next,
                       FX& fx,
                       FU& fu) {
-  const double v = u(0), w = u(1), k = u(2);
+  const S v = u(0), w = u(1), k = u(2);
 
   // The current orientation R = exp([r]x) and its right Jacobian.
-  const Eigen::Vector3d r = x.tail<3>();
-  const double r2 = r.squaredNorm();
-  const RotationCoefficients cr = rotation_coefficients(r2);
-  const Eigen::Matrix3d R = polynomial(r, r2, cr.a, cr.b);
-  const Eigen::Matrix3d jr = polynomial(r, r2, -cr.b, cr.c);
+  const Vec3<S> r = x.template tail<3>();
+  const S r2 = r.squaredNorm();
+  const RotationCoefficients<S> cr = rotation_coefficients(r2);
+  const Mat3<S> R = polynomial<S>(r, r2, cr.a, cr.b);
+  const Mat3<S> jr = polynomial<S>(r, r2, S(-cr.b), cr.c);
 
   // The step: rotation omega = (o0, 0, o2) = (v k, 0, w) dt, translation l = (0, 0, L),
   // L = v dt, and dp = V(omega) l = l + b omega x l + c omega x (omega x l)
   //                              = (c o0 o2 L, -b o0 L, L (1 - c o0^2)).
-  const double o0 = v * k * dt, o2 = w * dt, L = v * dt;
-  const double a2 = o0 * o0 + o2 * o2;
-  const RotationCoefficients co = rotation_coefficients(a2);
-  double db, dc;
+  const S o0 = v * k * dt, o2 = w * dt, L = v * dt;
+  const S a2 = o0 * o0 + o2 * o2;
+  const RotationCoefficients<S> co = rotation_coefficients(a2);
+  S db, dc;
   coefficient_slopes(a2, co, db, dc);
-  const Eigen::Vector3d dp(co.c * o0 * o2 * L, -co.b * o0 * L, L * (1.0 - co.c * o0 * o0));
+  const Vec3<S> dp(co.c * o0 * o2 * L, -co.b * o0 * L, L * (1.0 - co.c * o0 * o0));
   // d(dp)/d(o0, o2, L), b and c depending on a2 = o0^2 + o2^2.
-  Eigen::Matrix3d d_dp;
+  Mat3<S> d_dp;
   d_dp << L * o2 * (co.c + 2.0 * o0 * o0 * dc), L * o0 * (co.c + 2.0 * o2 * o2 * dc),
       co.c * o0 * o2,  //
       -L * (co.b + 2.0 * o0 * o0 * db), -2.0 * L * o0 * o2 * db, -co.b * o0,  //
       -2.0 * L * o0 * (co.c + o0 * o0 * dc), -2.0 * L * o0 * o0 * o2 * dc,
       1.0 - co.c * o0 * o0;
   // d(o0, o2, L)/d(v, w, k) = [[k dt, 0, v dt], [0, dt, 0], [dt, 0, 0]].
-  Eigen::Matrix3d ddp;
+  Mat3<S> ddp;
   ddp.col(0) = (k * dt) * d_dp.col(0) + dt * d_dp.col(2);
   ddp.col(1) = dt * d_dp.col(1);
   ddp.col(2) = (v * dt) * d_dp.col(0);
 
   // p' = p + R dp: dp'/dr = -R [dp]x Jr(r) (R(r + d) = R exp([Jr d]x)), dp'/du = R d(dp)/du.
-  Eigen::Matrix3d minus_R_dp;  // -R [dp]x, column j = R (e_j x dp)
+  Mat3<S> minus_R_dp;  // -R [dp]x, column j = R (e_j x dp)
   minus_R_dp.col(0) = R.col(2) * dp(1) - R.col(1) * dp(2);
   minus_R_dp.col(1) = R.col(0) * dp(2) - R.col(2) * dp(0);
   minus_R_dp.col(2) = R.col(1) * dp(0) - R.col(0) * dp(1);
@@ -173,19 +186,19 @@ void needle_jacobians(double dt,
 
   // r' = log(exp([r]x) exp([omega]x)):
   //   dr' = Jr(r')^-1 (exp([omega]x)' Jr(r) dr + Jr(omega) domega).
-  const Eigen::Vector3d omega(o0, 0.0, o2);
-  const Eigen::Matrix3d step_rotation = polynomial(omega, a2, co.a, co.b);
-  const Eigen::Matrix3d jr_omega = polynomial(omega, a2, -co.b, co.c);
-  const double n2 = r_next.squaredNorm();
-  const RotationCoefficients cn = rotation_coefficients(n2);
+  const Vec3<S> omega(o0, S(0.0), o2);
+  const Mat3<S> step_rotation = polynomial<S>(omega, a2, co.a, co.b);
+  const Mat3<S> jr_omega = polynomial<S>(omega, a2, S(-co.b), co.c);
+  const S n2 = r_next.squaredNorm();
+  const RotationCoefficients<S> cn = rotation_coefficients(n2);
   // Jr^-1 = I + K/2 + e K^2, e = 1/th^2 - (1 + cos th)/(2 th sin th) = (b - 2c)/(2a).
-  const Eigen::Matrix3d jr_inverse = polynomial(r_next, n2, 0.5, (cn.b - 2.0 * cn.c) / (2.0 * cn.a));
-  Eigen::Matrix3d rotation_part;
+  const Mat3<S> jr_inverse = polynomial<S>(r_next, n2, S(0.5), S((cn.b - 2.0 * cn.c) / (2.0 * cn.a)));
+  Mat3<S> rotation_part;
   rotation_part.noalias() = step_rotation.transpose() * jr;
   fx.template bottomLeftCorner<3, 3>().setZero();
   fx.template bottomRightCorner<3, 3>().noalias() = jr_inverse * rotation_part;
   // Jr(omega) d(omega)/du: d(omega)/du = [[k dt, 0, v dt], [0, 0, 0], [0, dt, 0]].
-  Eigen::Matrix3d jr_domega;
+  Mat3<S> jr_domega;
   jr_domega.col(0) = (k * dt) * jr_omega.col(0);
   jr_domega.col(1) = dt * jr_omega.col(2);
   jr_domega.col(2) = (v * dt) * jr_omega.col(0);
@@ -200,7 +213,36 @@ void NeedleModel::linearize(const Eigen::Matrix<double, 6, 1>& x,
                             Eigen::Matrix<double, 6, 6>& fx,
                             Eigen::Matrix<double, 6, 3>& fu) const {
   (*this)(x, u, x_next);
-  needle_jacobians(dt, x, u, Eigen::Vector3d(x_next.tail<3>()), fx, fu);
+  needle_jacobians<double>(dt, x, u, Eigen::Vector3d(x_next.tail<3>()), fx, fu);
+}
+
+void NeedleModel::add_second_order(const Eigen::Matrix<double, 6, 1>& x,
+                                   const Eigen::Vector3d& u,
+                                   const Eigen::Matrix<double, 6, 1>& lambda,
+                                   Eigen::Matrix<double, 6, 6>& hxx,
+                                   Eigen::Matrix<double, 3, 6>& hux,
+                                   Eigen::Matrix3d& huu) const {
+  // z = (x, u) as 9 forward-mode directions; row j of the Hessian of lambda'F is the
+  // derivative of (J' lambda)_j, J = [fx fu].
+  using D = ocp::autodiff::Dual<9>;
+  Eigen::Matrix<D, 6, 1> xs;
+  Vec3<D> us;
+  for (int i = 0; i < 6; ++i) xs(i) = D(x(i), 9, i);
+  for (int i = 0; i < 3; ++i) us(i) = D(u(i), 9, 6 + i);
+  Eigen::Matrix<D, 6, 1> next;
+  (*this)(xs, us, next);
+  Eigen::Matrix<D, 6, 6> fx;
+  Eigen::Matrix<D, 6, 3> fu;
+  needle_jacobians<D>(dt, xs, us, Vec3<D>(next.tail<3>()), fx, fu);
+  Eigen::Matrix<double, 9, 9> H;
+  for (int j = 0; j < 9; ++j) {
+    D g = D(0.0);
+    for (int i = 0; i < 6; ++i) g += lambda(i) * (j < 6 ? fx(i, j) : fu(i, j - 6));
+    H.row(j) = g.derivatives().transpose();
+  }
+  hxx += 0.5 * (H.topLeftCorner<6, 6>() + H.topLeftCorner<6, 6>().transpose());
+  hux += 0.5 * (H.bottomLeftCorner<3, 6>() + H.topRightCorner<6, 3>().transpose());
+  huu += 0.5 * (H.bottomRightCorner<3, 3>() + H.bottomRightCorner<3, 3>().transpose());
 }
 
 void NeedleDynamics::step(int,
@@ -225,7 +267,7 @@ void NeedleDynamics::linearize(int,
   Eigen::Matrix<double, 6, 1> next;
   model_(xs, us, next);
   x_next = next;
-  needle_jacobians(model_.dt, xs, us, Eigen::Vector3d(next.tail<3>()), fx, fu);
+  needle_jacobians<double>(model_.dt, xs, us, Eigen::Vector3d(next.tail<3>()), fx, fu);
 }
 
 ocp::Problem NeedleTask::problem() const {

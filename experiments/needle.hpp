@@ -46,6 +46,19 @@ struct NeedleModel {
                  Eigen::Matrix<double, 6, 1>& x_next,
                  Eigen::Matrix<double, 6, 6>& fx,
                  Eigen::Matrix<double, 6, 3>& fu) const;
+
+  /// Adds the second-order term of the step, sum_i lambda_i d2F_i/d(x,u)^2, to hxx (6 x 6),
+  /// hux (3 x 6), huu (3 x 3): what a DDP backward pass adds to Q with lambda = V_x at t + 1
+  /// (docs/benchmarks.md, "Needle": Gauss-Newton iLQR drops it, which is why it converges
+  /// only linearly on this task). Exact: forward-mode autodiff of linearize()'s closed forms,
+  /// about 47 k instructions per step, 20 times linearize(): a reference for a closed form,
+  /// too slow to pay for DDP's fewer iterations. Not used by the library's iLQR.
+  void add_second_order(const Eigen::Matrix<double, 6, 1>& x,
+                        const Eigen::Vector3d& u,
+                        const Eigen::Matrix<double, 6, 1>& lambda,
+                        Eigen::Matrix<double, 6, 6>& hxx,
+                        Eigen::Matrix<double, 3, 6>& hux,
+                        Eigen::Matrix3d& huu) const;
 };
 
 /// The needle as ocp::Dynamics with NeedleModel::linearize()'s analytic Jacobians (an analytic

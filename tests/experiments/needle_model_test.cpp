@@ -180,6 +180,42 @@ TEST(NeedleModel, AnalyticJacobiansMatchDifferencesAndAutodiff) {
   EXPECT_EQ(compared, 26);
 }
 
+// sum_i lambda_i d2F_i against central differences of the analytic Jacobians, J(z)' lambda.
+TEST(NeedleModel, SecondOrderTermMatchesDifferencesOfTheJacobians) {
+  const NeedleModel model;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int compared = 0;
+  for (const auto& [x, u] : sample_points()) {
+    Eigen::Matrix<double, 6, 1> lambda;
+    for (int i = 0; i < 6; ++i) lambda(i) = 20.0 * unit(rng);
+    Eigen::Matrix<double, 6, 6> hxx = Eigen::Matrix<double, 6, 6>::Identity();
+    Eigen::Matrix<double, 3, 6> hux = Eigen::Matrix<double, 3, 6>::Zero();
+    Eigen::Matrix3d huu = Eigen::Matrix3d::Zero();
+    model.add_second_order(x, u, lambda, hxx, hux, huu);
+    hxx -= Eigen::Matrix<double, 6, 6>::Identity();  // it adds
+    Eigen::Matrix<double, 9, 9> H;
+    H << hxx, hux.transpose(), hux, huu;
+    const auto gradient = [&](const Eigen::VectorXd& z) {
+      Eigen::Matrix<double, 6, 1> next;
+      Eigen::Matrix<double, 6, 6> fx;
+      Eigen::Matrix<double, 6, 3> fu;
+      model.linearize(z.head<6>(), z.tail<3>(), next, fx, fu);
+      Eigen::VectorXd g(9);
+      g << fx.transpose() * lambda, fu.transpose() * lambda;
+      return g;
+    };
+    Eigen::VectorXd z(9);
+    z << x, u;
+    testing::DerivativeCheckOptions options;
+    options.tolerance = 1e-6;
+    auto check = testing::check_hessian_from_gradient(gradient, H, z, "lambda'F", options);
+    EXPECT_TRUE(check.ok) << check.log;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 22);
+}
+
 TEST(NeedleModel, TaskUsesAnalyticJacobiansUnlessAskedForAutodiff) {
   NeedleTask task;
   Eigen::VectorXd x(6);
