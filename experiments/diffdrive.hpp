@@ -91,11 +91,20 @@ struct DiffDriveTask {
   double tron_paper_eta = 1.0;
   /// eta_{k+1} = max(tron_eta_min, tron_eta_decrease * eta_k). The paper keeps eta = 1 fixed;
   /// a geometric decrease (Algorithm 1's schedule) is the default here because with eta fixed
-  /// the iteration budget ends with penetrations of 1e-5 (docs/experiments.md). From eta = 2,
-  /// 0.7 per outer iteration.
-  double tron_eta = 2.0;
-  double tron_eta_decrease = 0.7;
+  /// the iteration budget ends with penetrations of 1e-5 (docs/experiments.md). From eta = 6,
+  /// halved per outer iteration.
+  double tron_eta = 6.0;
+  double tron_eta_decrease = 0.5;
   double tron_eta_min = 1e-6;
+  /// Inner tolerance schedule eps_k = tron_inner_tolerance * tron_inner_tolerance_decrease^k
+  /// (floor: the library's): loose early solves. At the rest start the gradient in u is only 3
+  /// (the robot faces sideways, so the pull of the goal is of second order), so the first
+  /// outer iteration is a dual update alone; the early smoothed problems are then solved only
+  /// to a gradient of 3, 0.9, 0.27, ... With the library's 1e-3 halved, the first seven solves
+  /// ran into the 50-iteration cap, and which route the solve ended on changed with a relative
+  /// change of 1e-9 in eta (docs/benchmarks.md, "Diff drive").
+  double tron_inner_tolerance = 10.0;
+  double tron_inner_tolerance_decrease = 0.3;
   /// TRON stops when its stationarity measure is below this (the clearance is then at -1e-8
   /// or better and the objective settled to 1e-9 relative).
   double tron_stationarity_tolerance = 1e-6;
@@ -113,10 +122,11 @@ struct DiffDriveTask {
   ocp::Problem problem() const;
   /// Zero controls.
   ocp::ControlTrajectory initial_controls() const;
-  /// Duals (0.9, 0.1) on (0, -rho nu d), eta from 2 (schedule above), `iterations` outer
-  /// iterations.
+  /// Duals (0.9, 0.1) on (0, -rho nu d), the eta and inner tolerance schedules above,
+  /// `iterations` outer iterations.
   solvers::TronIlqrOptions tron_options() const;
-  /// The paper's own TRON setting: tron_options() with eta fixed at tron_paper_eta.
+  /// The paper's own TRON setting: tron_options() with eta fixed at tron_paper_eta and the
+  /// library's inner tolerance schedule.
   solvers::TronIlqrOptions paper_tron_options() const;
   /// iLQR on the non-smooth cost, `iterations` iterations.
   solvers::IlqrOptions ilqr_options() const;
