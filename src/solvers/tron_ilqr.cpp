@@ -119,10 +119,12 @@ class TronIlqrWorkspace {
   }
 
   /// Dual update theta <- softmax(log theta + g / eta) of every term at (x, u) (Algorithm 2,
-  /// line 6).
-  void update_duals(const ocp::Problem& problem, const ocp::StateTrajectory& x,
-                    const ocp::ControlTrajectory& u, double eta) {
+  /// line 6) when `update` (else the duals stay); returns the complementarity
+  /// sum_ij theta_ij (max_k g_ik - g_ij) of the (new) duals at (x, u).
+  double update_duals(const ocp::Problem& problem, const ocp::StateTrajectory& x,
+                      const ocp::ControlTrajectory& u, double eta, bool update) {
     const int T = problem.horizon();
+    double complementarity = 0.0;
     for (int t = 0; t <= T; ++t) {
       const bool terminal = t == T;
       const ocp::Cost& cost = terminal ? problem.terminal_cost() : problem.stage_cost();
@@ -134,17 +136,43 @@ class TronIlqrWorkspace {
         } else {
           term.values(t, x.col(t), u.col(t), gi);
         }
-        core::dual_update(gi, eta, duals.log_theta(t, i));
+        auto log_theta = duals.log_theta(t, i);
+        const double top = gi.maxCoeff();
+        if (update) {
+          // dual_update leaves normalised log-weights: theta_j = exp(log theta_j), and the
+          // active piece adds nothing.
+          core::dual_update(gi, eta, log_theta);
+          for (Eigen::Index j = 0; j < gi.size(); ++j) {
+            if (gi[j] < top) complementarity += std::exp(log_theta[j]) * (top - gi[j]);
+          }
+        } else {
+          // Given duals need not be normalised.
+          const double shift = log_theta.maxCoeff();
+          double sum = 0.0;
+          double weighted = 0.0;
+          for (Eigen::Index j = 0; j < gi.size(); ++j) {
+            const double w = std::exp(log_theta[j] - shift);
+            sum += w;
+            weighted += w * (top - gi[j]);
+          }
+          complementarity += weighted / sum;
+        }
       }
     }
+    return complementarity;
   }
 
   /// Keeps (x, u), its objective J and the current duals as the best iterate when J is the
   /// lowest true objective so far (up to rounding ties, where the later iterate wins).
+  bool improves(double J) const {
+    return std::isfinite(J) &&
+           (best_iteration < 0 || J <= lowest + kObjectiveTie * std::abs(lowest));
+  }
+
+  /// `checked`: `check` was computed at (x, u) with the current duals (else it is stale).
   void offer(int iteration, double J, const ocp::StateTrajectory& x,
-             const ocp::ControlTrajectory& u, const DualCheck& check) {
-    if (!std::isfinite(J)) return;
-    if (best_iteration >= 0 && J > lowest + kObjectiveTie * std::abs(lowest)) return;
+             const ocp::ControlTrajectory& u, const DualCheck& check, bool checked) {
+    if (!improves(J)) return;
     lowest = best_iteration >= 0 ? std::min(lowest, J) : J;
     best_iteration = iteration;
     best_objective = J;
@@ -152,6 +180,7 @@ class TronIlqrWorkspace {
     best_x = x;
     best_duals = duals;
     best_check = check;
+    best_checked = checked;
   }
 
   ocp::DualWeights initial_duals;
@@ -167,6 +196,7 @@ class TronIlqrWorkspace {
   ocp::StateTrajectory best_x;
   ocp::DualWeights best_duals;
   DualCheck best_check;
+  bool best_checked = false;
   double best_objective = std::numeric_limits<double>::infinity();
   double lowest = std::numeric_limits<double>::infinity();
   int best_iteration = -1;
@@ -258,6 +288,52 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
                          core::IterationLogColumns{certify, false, false});
   double best_bound = -std::numeric_limits<double>::infinity();
   bool bound_ever_trivial = false;
+  int certificates = 0;
+  // The dual checks (stationarity and, when certifying, the bound) at (x, u) with the current
+  // duals; keeps the best bound.
+  auto evaluate_checks = [&](const ocp::DualWeights& duals, const ocp::StateTrajectory& xs,
+                             const ocp::ControlTrajectory& us) {
+    const Clock::time_point check_start = Clock::now();
+    const DualCheck c = ws.certificate.evaluate(duals, xs, us, certify);
+    result.times.certificate_s += seconds_since(check_start);
+    if (certify) {
+      ++certificates;
+      if (c.lower_bound > best_bound) best_bound = c.lower_bound;
+      if (!c.strictly_convex) bound_ever_trivial = true;
+    }
+    return c;
+  };
+  // Whether the checks at an iterate of objective J_now and complementarity C (of the current
+  // duals) can stop the solve; TronIlqrOptions::skip_certificates skips them otherwise. The
+  // bound of these duals is at most J_now - C (weak duality: J - LB = C + L(u) - min L), so the
+  // gap of the best iterate stays above the tolerance whatever the bound when even that
+  // ceiling leaves it above; the stationarity measure is at least C. The margins keep rounding
+  // (of C, J and the bound) on the side of computing.
+  auto checks_can_stop = [&](double J_now, double C) {
+    if (!options_.skip_certificates) return true;
+    if (!std::isfinite(J_now)) return false;  // nothing to certify; the solve stops
+    if (!std::isfinite(C)) return true;
+    const double J_best = ws.improves(J_now) ? J_now : ws.best_objective;
+    const double scale = tron_cost_scale(options_, J_best);
+    if (certify && options_.gap_tolerance > 0.0) {
+      const double ceiling =
+          J_now - C * (1.0 - 1e-6) + 1e-9 * std::max(std::abs(J_now), scale);
+      if (tron_relative_gap(J_best, std::max(best_bound, ceiling), scale) <=
+          options_.gap_tolerance) {
+        return true;
+      }
+    }
+    const bool certified = certify && std::isfinite(best_bound);
+    return !certified && options_.stationarity_tolerance > 0.0 &&
+           C <= options_.stationarity_tolerance * scale * (1.0 + 1e-6);
+  };
+  // The bound and gap a history row shows: the best bound so far (before the first one: the
+  // trivial bound -inf, with the gap not shown).
+  auto set_row_bound = [&](core::IterationRecord& row, double objective, double scale) {
+    if (!certify) return;
+    row.lower_bound = best_bound;
+    if (certificates > 0) row.gap = tron_relative_gap(objective, best_bound, scale);
+  };
 
   core::Status status = core::Status::kMaxIterations;
   char reason[240] = {0};
@@ -278,16 +354,14 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
     core::IterationRecord r0;
     r0.iteration = 0;
     r0.objective = J;
-    if (certify) {
-      const Clock::time_point t0 = Clock::now();
-      check = ws.certificate.evaluate(ws.duals, x, u, true);
-      result.times.certificate_s += seconds_since(t0);
-      if (check.lower_bound > best_bound) best_bound = check.lower_bound;
-      if (!check.strictly_convex) bound_ever_trivial = true;
-      r0.lower_bound = best_bound;
-      r0.gap = tron_relative_gap(J, best_bound, sigma);
+    // Row 0: the initial duals' checks (no stop is tested here, but the bound is kept).
+    bool checked0 = certify;
+    if (certify && options_.skip_certificates) {
+      checked0 = checks_can_stop(J, ws.update_duals(problem, x, u, eta, false));
     }
-    ws.offer(0, J, x, u, check);
+    if (checked0) check = evaluate_checks(ws.duals, x, u);
+    set_row_bound(r0, J, sigma);
+    ws.offer(0, J, x, u, check, checked0);
     r0.time_s = seconds_since(start);
     result.history.push_back(r0);
     log.row(r0);
@@ -319,21 +393,21 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
                         outer);
           break;
         }
-        // 2. Dual update (line 6).
+        // 2. Dual update (line 6), with the complementarity of the new duals.
         const Clock::time_point dual_start = Clock::now();
-        ws.update_duals(problem, x, u, eta);
+        const double complementarity = ws.update_duals(problem, x, u, eta, true);
         result.times.dual_update_s += seconds_since(dual_start);
-        // 3. Stationarity with the new duals (= the weights at the inner solution) and, on
-        //    convex linear problems, the lower bound they certify.
-        const Clock::time_point check_start = Clock::now();
-        check = ws.certificate.evaluate(ws.duals, x, u, certify);
-        result.times.certificate_s += seconds_since(check_start);
-        if (certify) {
-          if (check.lower_bound > best_bound) best_bound = check.lower_bound;
-          if (!check.strictly_convex) bound_ever_trivial = true;
-        }
         J = ws.truth.total(x, u);
-        ws.offer(outer, J, x, u, check);
+        // 3. Stationarity with the new duals (= the weights at the inner solution) and, on
+        //    convex linear problems, the lower bound they certify: when they can stop.
+        const bool checked = checks_can_stop(J, complementarity);
+        if (checked) {
+          check = evaluate_checks(ws.duals, x, u);
+        } else {
+          check = DualCheck{};
+          check.complementarity = complementarity;
+        }
+        ws.offer(outer, J, x, u, check, checked);
         sigma = tron_cost_scale(options_, ws.best_objective);
         const double stationarity = std::max(check.gradient_norm, check.complementarity);
 
@@ -345,10 +419,7 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
         r.inner_iterations = inner_iterations;
         r.step_norm = (u - ws.u_previous).cwiseAbs().maxCoeff();
         r.time_s = seconds_since(start);
-        if (certify) {
-          r.lower_bound = best_bound;
-          r.gap = tron_relative_gap(ws.best_objective, best_bound, sigma);
-        }
+        set_row_bound(r, ws.best_objective, sigma);
         if (result.history.size() < result.history.capacity()) result.history.push_back(r);
         log.row(r);
         if (!std::isfinite(J)) {
@@ -365,7 +436,9 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
                         outer);
           break;
         }
-        if (certify && options_.gap_tolerance > 0.0 && r.gap <= options_.gap_tolerance) {
+        // A stop needs checks computed at this iteration.
+        if (checked && certify && options_.gap_tolerance > 0.0 &&
+            r.gap <= options_.gap_tolerance) {
           status = core::Status::kConverged;
           std::snprintf(reason, sizeof(reason),
                         "certified relative gap %.3e <= %.1e (lower bound %.12e)", r.gap,
@@ -374,7 +447,7 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
         }
         // With a finite certificate the gap decides; otherwise the stationarity measure does.
         const bool certified = certify && std::isfinite(best_bound);
-        if (!certified && options_.stationarity_tolerance > 0.0 &&
+        if (checked && !certified && options_.stationarity_tolerance > 0.0 &&
             stationarity <= options_.stationarity_tolerance * sigma) {
           status = core::Status::kConverged;
           std::snprintf(reason, sizeof(reason),
@@ -390,19 +463,25 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
         eta = sigma * eta_unit;
       }
       if (outer > options_.max_iterations) outer = options_.max_iterations;
-      if (status == core::Status::kMaxIterations) {
-        std::snprintf(reason, sizeof(reason),
-                      "%d outer iterations done; stationarity %.3e, gap %.3e",
-                      outer, std::max(check.gradient_norm, check.complementarity),
-                      certify ? tron_relative_gap(ws.best_objective, best_bound, sigma) : kNaN);
-      }
     }
+  }
+
+  // The returned (best) iterate always has its own checks: computed now if they were skipped.
+  const bool have_best = ws.best_iteration >= 0;
+  if (have_best && !ws.best_checked) {
+    ws.best_check = evaluate_checks(ws.best_duals, ws.best_x, ws.best_u);
+    ws.best_checked = true;
+  }
+  if (status == core::Status::kMaxIterations && std::isfinite(J)) {
+    const DualCheck& c = have_best ? ws.best_check : check;
+    std::snprintf(reason, sizeof(reason), "%d outer iterations done; stationarity %.3e, gap %.3e",
+                  outer, std::max(c.gradient_norm, c.complementarity),
+                  certify ? tron_relative_gap(ws.best_objective, best_bound, sigma) : kNaN);
   }
 
   // Return the best iterate (the lowest true objective met; the initial guess when nothing
   // improved on it). Without a finite one (the initial rollout overflowed) u0 and its rollout
   // stay, with objective +inf.
-  const bool have_best = ws.best_iteration >= 0;
   if (have_best && ws.best_iteration != outer) {
     u = ws.best_u;
     x = ws.best_x;
@@ -422,6 +501,7 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
   result.inner_iterations = inner_total;
   result.line_search_steps = counters.line_search_steps;
   result.rejected_steps = counters.rejected_steps;
+  result.certificates = certificates;
   result.times.derivatives_s = counters.times.derivatives_s;
   result.times.backward_pass_s = counters.times.backward_pass_s;
   result.times.line_search_s = counters.times.line_search_s;

@@ -50,6 +50,9 @@ struct TrajectoryResult {
   int inner_iterations = 0;  ///< iLQR iterations in total
   int line_search_steps = 0; ///< trial step sizes evaluated
   int rejected_steps = 0;    ///< iLQR iterations whose step was rejected
+  /// TRON: lower bounds computed (one exact Riccati pass each; TronIlqrOptions::
+  /// skip_certificates leaves out those that cannot reach the gap tolerance), else 0.
+  int certificates = 0;
   double time_s = 0.0;       ///< wall time of solve() alone
   double setup_time_s = 0.0; ///< wall time of the solver's constructor
   TimeBreakdown times;

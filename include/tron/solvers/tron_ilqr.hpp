@@ -63,6 +63,17 @@ struct TronIlqrOptions {
   /// Compute the certificate (one exact Riccati pass per outer iteration) when the problem is
   /// convex linear.
   bool certify = true;
+  /// Compute the dual checks (stationarity and, when certifying, the bound) only at outer
+  /// iterations where they can stop the solve. Weak duality bounds the gap from below by the
+  /// complementarity C = sum_ij lambda_ij (max_k g_ik - g_ij), which the dual update gives at
+  /// no extra pass: J - LB(lambda) = C + (L(u) - min L) >= C. While even the bound J - C
+  /// would leave the best iterate's gap above gap_tolerance (and C exceeds the stationarity
+  /// tolerance where that decides) nothing is computed. The iterates and the stop are those of
+  /// false (checks at every iteration): a stop is always on checks computed at that iteration,
+  /// and the returned iterate always has its own checks (computed at the end if they were
+  /// skipped), so lower_bound and gap are certified for the returned objective. History rows
+  /// carry the best bound computed so far.
+  bool skip_certificates = true;
   /// Wall-time budget in seconds (> 0).
   double time_limit_s = std::numeric_limits<double>::infinity();
   /// Options of the inner iLQR (gradient_tolerance and max_iterations are replaced by the
