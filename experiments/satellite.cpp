@@ -87,6 +87,10 @@ solvers::TronIlqrOptions SatelliteTask::tron_options() const {
   options.eta_decrease = tron_eta_decrease;
   options.eta_min = std::min(tron_eta_min, tron_eta);
   options.initial_theta = Eigen::Vector2d(0.5, 0.5);
+  options.inner_tolerance_initial = tron_inner_tolerance;
+  options.inner_tolerance_decrease = tron_inner_tolerance_decrease;
+  options.inner_tolerance_min = std::min(options.inner_tolerance_min, tron_inner_tolerance);
+  options.gap_tolerance = tron_gap_tolerance;
   options.certify = true;
   return options;
 }
@@ -95,6 +99,10 @@ solvers::TronIlqrOptions SatelliteTask::paper_tron_options() const {
   solvers::TronIlqrOptions options = tron_options();
   options.eta_initial = options.eta_min = tron_paper_eta;
   options.eta_decrease = 1.0;
+  const solvers::TronIlqrOptions defaults;
+  options.inner_tolerance_initial = defaults.inner_tolerance_initial;
+  options.inner_tolerance_decrease = defaults.inner_tolerance_decrease;
+  options.inner_tolerance_min = defaults.inner_tolerance_min;
   return options;
 }
 
