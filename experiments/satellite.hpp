@@ -41,19 +41,19 @@ struct SatelliteTask {
   double tron_paper_eta = 0.1;
   /// eta_k = max(tron_eta_min, tron_eta * tron_eta_decrease^k). The paper keeps eta = 0.1 fixed;
   /// a fixed eta makes the outer loop a linearly converging proximal method on the duals (437
-  /// inner iterations with 0.95 per step from 0.1). Starting smooth (eta = 300, where the
+  /// inner iterations with 0.95 per step from 0.1). Starting smooth (eta = 100, where the
   /// first smoothed problem is nearly the LQ problem without the L1 terms) and dividing by
-  /// about 3 per outer iteration down to 1e-4 reaches the certified optimum in 15 outer
+  /// about 3 per outer iteration down to 1e-4 reaches the certified optimum in 16 outer
   /// iterations; the duals then make the zeros exact. The inner iLQR runs start loose
-  /// (gradient inf-norm 10) and tighten by 0.6 per dual update (eps_k = 10 * 0.6^k): the early
+  /// (gradient inf-norm 30) and tighten by 0.6 per dual update (eps_k = 30 * 0.6^k): the early
   /// dual updates need no accurate inner solution, which saves a third of the inner
-  /// iterations (15 outer / 56 inner against 16 / 88 from eta 100 with the defaults' 1e-3
-  /// halved; docs/benchmarks.md, "Satellite TRON solve"). The stop is the bar, a
-  /// certified relative gap of 1e-6.
-  double tron_eta = 300.0;
-  double tron_eta_decrease = 0.3;
+  /// iterations (16 outer / 55 inner against 16 / 88 with the defaults' 1e-3 halved, eta
+  /// divided by 3.3 to 3e-4; docs/benchmarks.md, "Satellite TRON solve"). The stop is the
+  /// issue's bar, a certified relative gap of 1e-6.
+  double tron_eta = 100.0;
+  double tron_eta_decrease = 0.35;
   double tron_eta_min = 1e-4;
-  double tron_inner_tolerance = 10.0;
+  double tron_inner_tolerance = 30.0;
   double tron_inner_tolerance_decrease = 0.6;
   double tron_gap_tolerance = 1e-6;
 

@@ -15,17 +15,6 @@ struct SatelliteLimitedTask : SatelliteTask {
   /// Thrust limit per component (N).
   double thrust_limit = 5e-3;
 
-  /// The free task's schedules except a gentler start: eta from 100 (floor 3e-4) and inner
-  /// tolerances from 1 times 0.7 per dual update. At eta 300 the first smoothed problems'
-  /// minimisers leave the box far behind and the control-limited inner runs need about 4x
-  /// the iterations (370 instead of 84 in total).
-  SatelliteLimitedTask() {
-    tron_eta = 100.0;
-    tron_eta_min = 3e-4;
-    tron_inner_tolerance = 1.0;
-    tron_inner_tolerance_decrease = 0.7;
-  }
-
   /// The satellite problem with the box [-thrust_limit, thrust_limit]^3.
   ocp::Problem problem() const;
 };
