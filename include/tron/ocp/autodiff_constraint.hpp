@@ -25,49 +25,17 @@ namespace tron::ocp {
 ///   constraints such as obstacles: then cu is set to zero).
 /// \tparam P number of rows >= 1.
 template <class Functor, int Nx, int Nu, int P>
-class AutoDiffConstraint : public Constraint {
+class AutoDiffConstraint
+    : public detail::AutoDiffRows<Constraint, detail::GradientLayout::kRows, Functor, Nx, Nu, P> {
   static_assert(Nx >= 1 && Nu >= 0 && P >= 1, "AutoDiffConstraint: Nx >= 1, Nu >= 0, P >= 1");
+  using Rows = detail::AutoDiffRows<Constraint, detail::GradientLayout::kRows, Functor, Nx, Nu, P>;
 
  public:
-  static constexpr int kNumVariables = Nx + Nu;
-  using Dual = autodiff::Dual<kNumVariables>;
-  using Dual2 = autodiff::Dual2<kNumVariables>;
-
   explicit AutoDiffConstraint(Functor functor, ConstraintKind kind)
-      : functor_(std::move(functor)), kind_(kind) {}
+      : Rows(std::move(functor)), kind_(kind) {}
 
   int dim() const override { return P; }
   ConstraintKind kind() const override { return kind_; }
-
-  void values(int t,
-              const Eigen::Ref<const Eigen::VectorXd>& x,
-              const Eigen::Ref<const Eigen::VectorXd>& u,
-              Eigen::Ref<Eigen::VectorXd> c) const override {
-    TRON_ASSERT(c.size() == P);
-    c = detail::evaluate_values<Nx, Nu, P>(functor_, t, x, u);
-  }
-
-  void jacobians(int t,
-                 const Eigen::Ref<const Eigen::VectorXd>& x,
-                 const Eigen::Ref<const Eigen::VectorXd>& u,
-                 Eigen::Ref<Eigen::VectorXd> c,
-                 Eigen::Ref<Eigen::MatrixXd> cx,
-                 Eigen::Ref<Eigen::MatrixXd> cu) const override {
-    TRON_ASSERT(c.size() == P && cx.rows() == P && cx.cols() == Nx && cu.rows() == P);
-    detail::copy_first_order<detail::GradientLayout::kRows, Nx, Nu, P>(
-        detail::evaluate_first<Nx, Nu, P>(functor_, t, x, u), c, cx, cu);
-  }
-
-  void add_weighted_hessians(int t,
-                             const Eigen::Ref<const Eigen::VectorXd>& x,
-                             const Eigen::Ref<const Eigen::VectorXd>& u,
-                             const Eigen::Ref<const Eigen::VectorXd>& w,
-                             Eigen::Ref<Eigen::MatrixXd> lxx,
-                             Eigen::Ref<Eigen::MatrixXd> lux,
-                             Eigen::Ref<Eigen::MatrixXd> luu) const override {
-    detail::add_weighted_hessian_blocks<Nx, Nu, P>(
-        detail::evaluate_second<Nx, Nu, P>(functor_, t, x, u), w, lxx, lux, luu);
-  }
 
   [[nodiscard]] std::string validate(int state_dim, int control_dim) const override {
     return detail::fixed_size_mismatch<Nx, Nu>("AutoDiffConstraint", state_dim, control_dim);
@@ -77,10 +45,7 @@ class AutoDiffConstraint : public Constraint {
     return std::make_unique<AutoDiffConstraint>(*this);
   }
 
-  const Functor& functor() const { return functor_; }
-
  private:
-  Functor functor_;
   ConstraintKind kind_;
 };
 
