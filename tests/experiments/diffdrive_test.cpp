@@ -99,3 +99,30 @@ TEST(DiffDrive, TronMeetsTheClearanceAndObjectiveBar) {
 
 }  // namespace
 }  // namespace tron::experiments
+
+namespace tron::experiments {
+namespace {
+
+// The schedule does not ride on a lucky rounding: with eta_initial changed by a relative 1e-6
+// (the size of a change in summation order inside the solver), 0.1% or 1% either way, every
+// solve still ends collision-free at or below the bar (with the previous schedule, eta from 2
+// times 0.7 and the library's inner tolerances, eta 2.002 ended inside the obstacles at 290.8).
+TEST(DiffDrive, TronBarHoldsUnderSmallChangesOfEta) {
+  const DiffDriveTask task;
+  const ocp::Problem problem = task.problem();
+  for (double factor : {1.0 - 1e-6, 1.0 + 1e-6, 0.999, 1.001, 0.99, 1.01}) {
+    solvers::TronIlqrOptions options = task.tron_options();
+    options.eta_initial *= factor;
+    solvers::TronIlqr tron(problem, options);
+    const solvers::TrajectoryResult r = tron.solve(task.initial_controls());
+    ASSERT_TRUE(r.usable()) << r.message;
+    ocp::StateTrajectory x;
+    ASSERT_TRUE(problem.rollout(r.u, x));
+    EXPECT_NEAR(r.objective, problem.objective(r.u), 1e-12 * r.objective);
+    EXPECT_GE(task.min_clearance(x), -1e-6) << factor << ": " << r.brief_report();
+    EXPECT_LE(r.objective, 32.55) << factor << ": " << r.brief_report();
+  }
+}
+
+}  // namespace
+}  // namespace tron::experiments
