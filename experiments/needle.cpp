@@ -137,19 +137,32 @@ Mat3<S> polynomial(const Vec3<S>& r, const S& r2, const S& alpha, const S& beta)
 
 // The Jacobians of NeedleModel::linearize, written straight into the caller's storage (fixed
 // or runtime-size: NeedleDynamics passes the solver's blocks, no copies).
+// Above the series switch (th^2 >= 1e-2, where the step's half-angle terms are closed forms
+// too) the coefficients come from the step's own sin(th/2) and cos(th/2):
+// a = 2 sin(th/2) cos(th/2) / th, b = 2 sin(th/2)^2 / th^2, c = (1 - a) / th^2.
+template <typename S>
+RotationCoefficients<S> coefficients_from_half_angle(const S& t2, const S& sin_half_over_th,
+                                                     const S& cos_half) {
+  if (t2 < 1e-2) return rotation_coefficients(t2);
+  const S a = 2.0 * sin_half_over_th * cos_half;
+  return {a, S(2.0 * sin_half_over_th * sin_half_over_th), S((1.0 - a) / t2)};
+}
+
 template <typename S, class FX, class FU>
 void needle_jacobians(double dt,
                       const Eigen::Matrix<S, 6, 1>& x,
                       const Vec3<S>& u,
                       const Vec3<S>& r_next,
+                      const detail::NeedleStepParts<S>& parts,
                       FX& fx,
                       FU& fu) {
+  using std::sqrt;
   const S v = u(0), w = u(1), k = u(2);
 
   // The current orientation R = exp([r]x) and its right Jacobian.
   const Vec3<S> r = x.template tail<3>();
   const S r2 = r.squaredNorm();
-  const RotationCoefficients<S> cr = rotation_coefficients(r2);
+  const RotationCoefficients<S> cr = coefficients_from_half_angle(r2, parts.s_r, parts.qw);
   const Mat3<S> R = polynomial<S>(r, r2, cr.a, cr.b);
   const Mat3<S> jr = polynomial<S>(r, r2, S(-cr.b), cr.c);
 
@@ -158,7 +171,9 @@ void needle_jacobians(double dt,
   //                              = (c o0 o2 L, -b o0 L, L (1 - c o0^2)).
   const S o0 = v * k * dt, o2 = w * dt, L = v * dt;
   const S a2 = o0 * o0 + o2 * o2;
-  const RotationCoefficients<S> co = rotation_coefficients(a2);
+  RotationCoefficients<S> co = coefficients_from_half_angle(a2, parts.s_w, parts.dw);
+  co.b = parts.b;  // the step's own left-Jacobian coefficients (the same series and forms)
+  co.c = parts.c;
   S db, dc;
   coefficient_slopes(a2, co, db, dc);
   const Vec3<S> dp(co.c * o0 * o2 * L, -co.b * o0 * L, L * (1.0 - co.c * o0 * o0));
@@ -190,7 +205,10 @@ void needle_jacobians(double dt,
   const Mat3<S> step_rotation = polynomial<S>(omega, a2, co.a, co.b);
   const Mat3<S> jr_omega = polynomial<S>(omega, a2, S(-co.b), co.c);
   const S n2 = r_next.squaredNorm();
-  const RotationCoefficients<S> cn = rotation_coefficients(n2);
+  // r' = 2 atan2(s, nw) nv / s: sin(th'/2) = s, cos(th'/2) = nw, th' = |r'|.
+  const RotationCoefficients<S> cn =
+      n2 < 1e-2 ? rotation_coefficients(n2)
+                : coefficients_from_half_angle(n2, S(parts.s / sqrt(n2)), parts.nw);
   // Jr^-1 = I + K/2 + e K^2, e = 1/th^2 - (1 + cos th)/(2 th sin th) = (b - 2c)/(2a).
   const Mat3<S> jr_inverse = polynomial<S>(r_next, n2, S(0.5), S((cn.b - 2.0 * cn.c) / (2.0 * cn.a)));
   Mat3<S> rotation_part;
@@ -212,8 +230,9 @@ void NeedleModel::linearize(const Eigen::Matrix<double, 6, 1>& x,
                             Eigen::Matrix<double, 6, 1>& x_next,
                             Eigen::Matrix<double, 6, 6>& fx,
                             Eigen::Matrix<double, 6, 3>& fu) const {
-  (*this)(x, u, x_next);
-  needle_jacobians<double>(dt, x, u, Eigen::Vector3d(x_next.tail<3>()), fx, fu);
+  detail::NeedleStepParts<double> parts;
+  detail::needle_step<double>(dt, x, u, x_next, &parts);
+  needle_jacobians<double>(dt, x, u, Eigen::Vector3d(x_next.tail<3>()), parts, fx, fu);
 }
 
 void NeedleModel::add_second_order(const Eigen::Matrix<double, 6, 1>& x,
@@ -224,16 +243,20 @@ void NeedleModel::add_second_order(const Eigen::Matrix<double, 6, 1>& x,
                                    Eigen::Matrix3d& huu) const {
   // z = (x, u) as 9 forward-mode directions; row j of the Hessian of lambda'F is the
   // derivative of (J' lambda)_j, J = [fx fu].
-  using D = ocp::autodiff::Dual<9>;
+  // A derivative type of its own (DontAlign; 9 doubles are not a vectorised size anyway), so
+  // that these instantiations of needle_step are not the ones AutoDiffDynamics<NeedleModel>
+  // (needle_autodiff.cpp) links to.
+  using D = Eigen::AutoDiffScalar<Eigen::Matrix<double, 9, 1, Eigen::DontAlign>>;
   Eigen::Matrix<D, 6, 1> xs;
   Vec3<D> us;
   for (int i = 0; i < 6; ++i) xs(i) = D(x(i), 9, i);
   for (int i = 0; i < 3; ++i) us(i) = D(u(i), 9, 6 + i);
   Eigen::Matrix<D, 6, 1> next;
-  (*this)(xs, us, next);
+  detail::NeedleStepParts<D> parts;
+  detail::needle_step<D>(dt, xs, us, next, &parts);
   Eigen::Matrix<D, 6, 6> fx;
   Eigen::Matrix<D, 6, 3> fu;
-  needle_jacobians<D>(dt, xs, us, Vec3<D>(next.tail<3>()), fx, fu);
+  needle_jacobians<D>(dt, xs, us, Vec3<D>(next.tail<3>()), parts, fx, fu);
   Eigen::Matrix<double, 9, 9> H;
   for (int j = 0; j < 9; ++j) {
     D g = D(0.0);
@@ -265,9 +288,10 @@ void NeedleDynamics::linearize(int,
   const Eigen::Matrix<double, 6, 1> xs = x;
   const Eigen::Vector3d us = u;
   Eigen::Matrix<double, 6, 1> next;
-  model_(xs, us, next);
+  detail::NeedleStepParts<double> parts;
+  detail::needle_step<double>(model_.dt, xs, us, next, &parts);
   x_next = next;
-  needle_jacobians<double>(model_.dt, xs, us, Eigen::Vector3d(next.tail<3>()), fx, fu);
+  needle_jacobians<double>(model_.dt, xs, us, Eigen::Vector3d(next.tail<3>()), parts, fx, fu);
 }
 
 ocp::Problem NeedleTask::problem() const {
@@ -290,7 +314,7 @@ ocp::Problem NeedleTask::problem() const {
   if (analytic_jacobians) {
     dynamics = std::make_unique<NeedleDynamics>(NeedleModel{dt});
   } else {
-    dynamics = ocp::make_autodiff_dynamics<6, 3>(NeedleModel{dt});
+    dynamics = make_needle_autodiff_dynamics(NeedleModel{dt});
   }
   return ocp::Problem(horizon, x0, std::move(dynamics), std::move(stage), std::move(terminal));
 }

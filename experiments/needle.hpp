@@ -88,6 +88,10 @@ class NeedleDynamics final : public ocp::Dynamics {
   NeedleModel model_;
 };
 
+/// ocp::make_autodiff_dynamics<6, 3>(model): the needle's Jacobians by automatic
+/// differentiation (the reference for NeedleDynamics' closed forms).
+std::unique_ptr<ocp::Dynamics> make_needle_autodiff_dynamics(const NeedleModel& model);
+
 /// The needle task with EXPERIMENTS.md's settings; `iterations` may be lowered for tests.
 struct NeedleTask {
   int horizon = 100;
@@ -183,12 +187,36 @@ Eigen::Matrix<Scalar, 3, 1> cross(const Eigen::Matrix<Scalar, 3, 1>& a,
                                      a(0) * b(1) - a(1) * b(0));
 }
 
+// Intermediate values of one step that the closed-form Jacobians reuse (needle.cpp): the
+// half-angle terms of r and of the step's rotation, its left-Jacobian coefficients, and the
+// next orientation's quaternion (nw >= 0, s = |nv|; s is set only when |nv|^2 >= 1e-8).
+template <typename Scalar>
+struct NeedleStepParts {
+  Scalar s_r, qw, b, c, s_w, dw, nw, s;
+};
+
+template <typename Scalar>
+void needle_step(double dt,
+                 const Eigen::Matrix<Scalar, 6, 1>& x,
+                 const Eigen::Matrix<Scalar, 3, 1>& u,
+                 Eigen::Matrix<Scalar, 6, 1>& x_next,
+                 NeedleStepParts<Scalar>* parts);
+
 }  // namespace detail
 
 template <typename Scalar>
 void NeedleModel::operator()(const Eigen::Matrix<Scalar, 6, 1>& x,
-                       const Eigen::Matrix<Scalar, 3, 1>& u,
-                       Eigen::Matrix<Scalar, 6, 1>& x_next) const {
+                             const Eigen::Matrix<Scalar, 3, 1>& u,
+                             Eigen::Matrix<Scalar, 6, 1>& x_next) const {
+  detail::needle_step<Scalar>(dt, x, u, x_next, nullptr);
+}
+
+template <typename Scalar>
+void detail::needle_step(double dt,
+                         const Eigen::Matrix<Scalar, 6, 1>& x,
+                         const Eigen::Matrix<Scalar, 3, 1>& u,
+                         Eigen::Matrix<Scalar, 6, 1>& x_next,
+                         NeedleStepParts<Scalar>* parts) {
   using std::atan2;
   using std::sqrt;
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
@@ -198,12 +226,20 @@ void NeedleModel::operator()(const Eigen::Matrix<Scalar, 6, 1>& x,
   Scalar s_r, qw;
   detail::half_angle<Scalar>(r.squaredNorm(), s_r, qw);
   const Vec3 qv = s_r * r;
+  if (parts != nullptr) {
+    parts->s_r = s_r;
+    parts->qw = qw;
+  }
   // The step's rotation vector omega dt and translation V (0, 0, v dt).
   const Vec3 omega(u(0) * u(2) * dt, Scalar(0.0), u(1) * dt);
   const Vec3 linear(Scalar(0.0), Scalar(0.0), u(0) * dt);
   const Scalar a2 = omega.squaredNorm();
   Scalar b, c;
   detail::left_jacobian_coefficients<Scalar>(a2, b, c);
+  if (parts != nullptr) {
+    parts->b = b;
+    parts->c = c;
+  }
   const Vec3 wl = detail::cross<Scalar>(omega, linear);
   const Vec3 dp = linear + b * wl + c * detail::cross<Scalar>(omega, wl);
   // p_{t+1} = p_t + R_t dp (quaternion rotation).
@@ -213,6 +249,10 @@ void NeedleModel::operator()(const Eigen::Matrix<Scalar, 6, 1>& x,
   // q_{t+1} = q_t * q_step.
   Scalar s_w, dw;
   detail::half_angle<Scalar>(a2, s_w, dw);
+  if (parts != nullptr) {
+    parts->s_w = s_w;
+    parts->dw = dw;
+  }
   const Vec3 dv = s_w * omega;
   Scalar nw = qw * dw - qv.dot(dv);
   Vec3 nv = qw * dv + dw * qv + detail::cross<Scalar>(qv, dv);
@@ -230,7 +270,9 @@ void NeedleModel::operator()(const Eigen::Matrix<Scalar, 6, 1>& x,
     const Scalar s = sqrt(s2);
     // Both arguments plain Scalars: picks ocp/autodiff.hpp's allocation-free atan2.
     factor = 2.0 * atan2(Scalar(s), Scalar(nw)) / s;
+    if (parts != nullptr) parts->s = s;
   }
+  if (parts != nullptr) parts->nw = nw;
   x_next.template tail<3>() = factor * nv;
 }
 
