@@ -198,24 +198,26 @@ TEST(Sigint, SecondInterruptExitsAtOnce) {
 
 bool exists(const std::string& path) { return std::ifstream(path).good(); }
 
-// `tron run all --solver tron --verbose`: the lasso runs first (milliseconds), then the diff
-// drive's TRON (about a hundred outer iterations of tenths of a second each). SIGINT goes once
-// its iteration row 1 has been printed (--verbose flushes every row), so the run is then in
-// the middle of its solve: it must stop there, write diffdrive/tron.json with status
-// interrupted, start neither needle nor satellite, write summary.md and exit with 130.
+// `tron run all --solver tron --solver tron_paper --verbose`: the lasso's TRON runs first
+// (milliseconds), then the diff drive's TRON (tens of milliseconds, too short to interrupt
+// reliably) and its tron_paper run (the paper's fixed eta: about a hundred outer iterations,
+// over a second). SIGINT goes once tron_paper's iteration row 1 has been printed (--verbose
+// flushes every row), so the run is then in the middle of that solve: it must stop there,
+// write diffdrive/tron_paper.json with status interrupted, keep the finished
+// diffdrive/tron.json, start neither needle nor satellite, write summary.md and exit with 130.
 TEST(Sigint, RunWritesTheRunningSolversBestResultAndStartsNoMoreTasks) {
   const std::string dir = fresh_dir("sigint_run");
-  Child child = start_cli({"run", "all", "--solver", "tron", "--verbose", "--no-figures", "--out",
-                           dir});
+  Child child = start_cli({"run", "all", "--solver", "tron", "--solver", "tron_paper",
+                           "--verbose", "--no-figures", "--out", dir});
   ASSERT_GT(child.pid, 0);
   const std::string log = read_until(
       child.stdout_fd,
       [](const std::string& text) {
-        const std::size_t task = text.find("== diffdrive");
-        return task != std::string::npos && text.find("\n   1 ", task) != std::string::npos;
+        const std::size_t run = text.find("diffdrive  tron_paper");
+        return run != std::string::npos && text.find("\n   1 ", run) != std::string::npos;
       },
       120.0);
-  ASSERT_NE(log.find("== diffdrive"), std::string::npos) << log;
+  ASSERT_NE(log.find("diffdrive  tron_paper"), std::string::npos) << log;
   ASSERT_EQ(kill(child.pid, SIGINT), 0);
   const std::string rest = read_until(child.stdout_fd, [](const std::string&) { return false; }, 120.0);
   const int code = wait_exit(child.pid, 60.0);
@@ -224,9 +226,12 @@ TEST(Sigint, RunWritesTheRunningSolversBestResultAndStartsNoMoreTasks) {
   EXPECT_EQ(code, 130) << log << rest;
   EXPECT_NE(rest.find("interrupted"), std::string::npos) << rest;
 
-  // The task that ran before is complete; the running one interrupted (below); the later ones
-  // absent.
+  // The runs that finished before are complete; the running one interrupted (below); the
+  // later tasks absent.
   EXPECT_TRUE(exists(dir + "/lasso/tron.json"));
+  const experiments::DiffDriveTask task;
+  const io::ResultFile finished = io::read_result_json(dir + "/diffdrive/tron.json");
+  EXPECT_NE(finished.result.status, core::Status::kInterrupted);
   EXPECT_FALSE(exists(dir + "/needle/tron.json"));
   EXPECT_FALSE(exists(dir + "/satellite/tron.json"));
   std::ifstream summary_file(dir + "/summary.md");
@@ -236,9 +241,8 @@ TEST(Sigint, RunWritesTheRunningSolversBestResultAndStartsNoMoreTasks) {
   EXPECT_NE(summary.find("interrupted"), std::string::npos) << summary;
   EXPECT_EQ(summary.find("needle"), std::string::npos) << summary;
 
-  const experiments::DiffDriveTask task;
-  expect_interrupted_result(io::read_result_json(dir + "/diffdrive/tron.json"), task.problem(),
-                            task.iterations);
+  expect_interrupted_result(io::read_result_json(dir + "/diffdrive/tron_paper.json"),
+                            task.problem(), task.paper_tron_options().max_iterations);
 }
 
 }  // namespace
