@@ -187,4 +187,22 @@ int Ilqr::minimize(ocp::ControlTrajectory& u,
   return run.iterations;
 }
 
+int Ilqr::minimize(ocp::ControlTrajectory& u,
+                   ocp::StateTrajectory& x,
+                   double gradient_tolerance,
+                   int max_iterations,
+                   double* gradient_norm,
+                   core::Status* status,
+                   const core::IterationCallback& each_iteration) {
+  TRON_ASSERT(u.rows() == problem_->control_dim() && u.cols() == problem_->horizon());
+  IlqrRecorder recorder;  // rows of the minimised objective, to the callback only
+  recorder.callback = &each_iteration;
+  recorder.start = Clock::now();
+  const IlqrRun run = workspace_->run(*objective_, u, x, gradient_tolerance, max_iterations,
+                                      options_.time_limit_s, &recorder);
+  if (gradient_norm != nullptr) *gradient_norm = run.gradient_norm;
+  if (status != nullptr) *status = run.status;
+  return run.iterations;
+}
+
 }  // namespace tron::solvers

@@ -107,6 +107,10 @@ class TronIlqrWorkspace {
         best_u(problem.control_dim(), problem.horizon()),
         best_x(problem.state_dim(), problem.horizon() + 1),
         best_duals(problem) {
+    inner_row = [this](const core::IterationRecord& r) {
+      log_inner_row(r);
+      return true;
+    };
     if (options.initial_theta.size() > 0) {
       try {
         initial_duals.set_all(options.initial_theta);
@@ -164,6 +168,16 @@ class TronIlqrWorkspace {
 
   /// Keeps (x, u), its objective J and the current duals as the best iterate when J is the
   /// lowest true objective so far (up to rounding ties, where the later iterate wins).
+  /// Verbosity 2: one indented line per accepted inner iLQR iteration (the start of a run,
+  /// iteration 0, is the previous outer row's point and prints nothing).
+  void log_inner_row(const core::IterationRecord& r) {
+    if (inner_log == nullptr || r.iteration == 0) return;
+    char text[160];
+    std::snprintf(text, sizeof(text), "inner %3d smoothed %15.8e grad %8.2e step %8.2e mu %8.1e",
+                  r.iteration, r.objective, r.stationarity, r.step_norm, inner.regularization());
+    inner_log->line(text);
+  }
+
   bool improves(double J) const {
     return std::isfinite(J) &&
            (best_iteration < 0 || J <= lowest + kObjectiveTie * std::abs(lowest));
@@ -201,6 +215,10 @@ class TronIlqrWorkspace {
   double lowest = std::numeric_limits<double>::infinity();
   int best_iteration = -1;
   double setup_time_s = 0.0;
+  // Verbosity 2: the solve's log while it runs, and the callback handed to the inner runs
+  // (built once here, so that solve() allocates nothing).
+  core::IterationLog* inner_log = nullptr;
+  core::IterationCallback inner_row;
 };
 
 TronIlqr::TronIlqr(const ocp::Problem& problem, Options options)
@@ -286,6 +304,8 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
   result.initial_objective = J;
   core::IterationLog log(options_.verbosity > 0 ? options_.log : nullptr,
                          core::IterationLogColumns{certify, false, false});
+  // Verbosity 2: the inner runs print their rows into the same log.
+  ws.inner_log = options_.verbosity >= 2 && options_.log != nullptr ? &log : nullptr;
   double best_bound = -std::numeric_limits<double>::infinity();
   bool bound_ever_trivial = false;
   int certificates = 0;
@@ -381,9 +401,12 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
         // 1. Minimise the smoothed objective, warm-started (Algorithm 2, line 5).
         ws.smoothed.set_eta(eta);
         core::Status inner_status = core::Status::kNotRun;
-        const int inner_iterations = ws.inner.minimize(u, x, sigma * eps_unit,
-                                                       options_.max_inner_iterations,
-                                                       &last_gradient, &inner_status);
+        const int inner_iterations =
+            ws.inner_log != nullptr
+                ? ws.inner.minimize(u, x, sigma * eps_unit, options_.max_inner_iterations,
+                                    &last_gradient, &inner_status, ws.inner_row)
+                : ws.inner.minimize(u, x, sigma * eps_unit, options_.max_inner_iterations,
+                                    &last_gradient, &inner_status);
         inner_total += inner_iterations;
         if (inner_status == core::Status::kNumericalError) {
           status = core::Status::kNumericalError;
@@ -465,6 +488,8 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
       if (outer > options_.max_iterations) outer = options_.max_iterations;
     }
   }
+
+  ws.inner_log = nullptr;  // the log lives in this call only
 
   // The returned (best) iterate always has its own checks: computed now if they were skipped.
   const bool have_best = ws.best_iteration >= 0;

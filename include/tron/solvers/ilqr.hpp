@@ -130,6 +130,19 @@ class Ilqr {
                int max_iterations,
                double* gradient_norm,
                core::Status* status);
+  /// As above, calling `each_iteration` at the start (iteration 0) and after every accepted
+  /// iteration of this run (a rejected step, which raises mu, gives no row) with: iteration,
+  /// the minimised objective (`objective`), its gradient inf-norm (`stationarity`), trial
+  /// steps of the line search (`inner_iterations`) and the step's inf-norm (`step_norm`);
+  /// regularization() is then the mu the next iteration starts from. Returning false stops the
+  /// run (status kUserStop). TRON's verbosity-2 log uses it.
+  int minimize(ocp::ControlTrajectory& u,
+               ocp::StateTrajectory& x,
+               double gradient_tolerance,
+               int max_iterations,
+               double* gradient_norm,
+               core::Status* status,
+               const core::IterationCallback& each_iteration);
 
   /// Objective value (the one minimised) of the last minimize()/solve() iterate.
   double last_objective() const;

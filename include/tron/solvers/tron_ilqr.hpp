@@ -77,9 +77,12 @@ struct TronIlqrOptions {
   /// Wall-time budget in seconds (> 0).
   double time_limit_s = std::numeric_limits<double>::infinity();
   /// Options of the inner iLQR (gradient_tolerance and max_iterations are replaced by the
-  /// schedule above; its log and callback are not used).
+  /// schedule above; its log and callback are not used: verbosity 2 above prints its rows).
   IlqrOptions inner;
-  /// Iteration log (null = silent); not owned. One row per outer iteration (>= 0; 0 = silent).
+  /// Iteration log (null = silent); not owned. Verbosity (>= 0): 0 silent; 1 one row per
+  /// outer iteration; 2 also one indented row per accepted inner iLQR iteration (iteration,
+  /// smoothed objective, gradient inf-norm, step inf-norm, LM mu after the step), printed as
+  /// the inner run goes, so an outer row follows the inner rows that led to it.
   std::ostream* log = nullptr;
   int verbosity = 1;
   /// Called after every outer iteration; returning false stops with kUserStop.
