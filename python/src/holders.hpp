@@ -44,6 +44,11 @@ struct MaxTermHolder {
   bool python = false;
 };
 
+/// tron.Constraint: a C++ side constraint (LinearConstraint, state_bounds, control_bounds).
+struct ConstraintHolder {
+  std::shared_ptr<const ocp::Constraint> constraint;
+};
+
 /// tron.Cost: a smooth part (possibly a sum) plus max-terms.
 struct CostHolder {
   ocp::Cost cost;
@@ -61,6 +66,11 @@ struct ProblemHolder {
   /// Replaces `problem` by a copy with the box u_min <= u_t <= u_max (entries +-inf: no bound;
   /// all unbounded: no bounds). The arguments are checked (check_control_box).
   virtual void set_control_bounds(const Eigen::VectorXd& u_min, const Eigen::VectorXd& u_max);
+  /// Replaces `constraints` by a copy with a clone of `constraint` added (a stage constraint
+  /// from first_step, or a terminal one); ValueError when it does not fit the problem (then
+  /// nothing changes).
+  virtual void add_constraint(const ocp::Constraint& constraint, bool terminal, int first_step);
+  virtual void clear_constraints() { constraints = nullptr; }
   bool python = false;      ///< some part calls back into Python: solves keep the GIL
   Eigen::MatrixXd u0;       ///< m x T initial controls (zeros unless set)
   py::dict solver_options;  ///< {"tron": {...}, "ilqr": {...}} overrides used by tron.solve
@@ -74,6 +84,7 @@ void bind_linear(py::module_& m);
 void bind_experiments(py::module_& m);
 void bind_testing(py::module_& m);
 void bind_run(py::module_& m);
+void bind_constraints(py::module_& m);
 
 /// Options structs as dicts of their Python-settable fields (log and callback left out): what
 /// problem.solver_options holds for the experiments.

@@ -32,6 +32,16 @@ struct LinearProblemHolder final : ProblemHolder {
                       : std::make_shared<const ocp::Constraints>(io::to_constraints(spec, true));
   }
 
+  /// The constraints of a LinearProblem are its spec's (to_json() writes them).
+  void add_constraint(const ocp::Constraint&, bool, int) override {
+    throw py::type_error("LinearProblem: the constraints are those of the linear format: pass "
+                         "constraints= (or read them with from_json)");
+  }
+  void clear_constraints() override {
+    throw py::type_error("LinearProblem: the constraints are those of the linear format: pass "
+                         "constraints= (or read them with from_json)");
+  }
+
   /// The bounds go into the spec (a side without a finite entry is left out), so that
   /// to_json() and the solve see the same problem.
   void set_control_bounds(const Eigen::VectorXd& u_min, const Eigen::VectorXd& u_max) override {

@@ -125,6 +125,21 @@ ValueError naming the argument.)doc")
                              "(u_min, u_max) as arrays (m,), or None when the controls are unbounded.")
       .def_property_readonly("has_constraints", [](const ProblemHolder& p) { return p.constraints != nullptr; },
                              "True when the problem has side constraints (solved by the augmented Lagrangian).")
+      .def_property_readonly("num_constraints", [](const ProblemHolder& p) {
+             return p.constraints ? py::make_tuple(p.constraints->num_stage(), p.constraints->num_terminal())
+                                  : py::make_tuple(0, 0);
+           }, "(number of stage constraints, number of terminal constraints).")
+      .def("add_stage_constraint", [](ProblemHolder& p, const ConstraintHolder& c, int first_step) {
+             p.add_constraint(*c.constraint, false, first_step);
+           }, py::arg("constraint"), py::arg("first_step") = 0, R"doc(
+Adds a tron.Constraint on (x_t, u_t) at t = first_step..T-1 (first_step=1 for state
+constraints: x_0 is fixed). tron.solve then runs the augmented Lagrangian. A constraint that
+does not fit the problem's sizes or a first_step outside [0, T) raises ValueError.)doc")
+      .def("add_terminal_constraint", [](ProblemHolder& p, const ConstraintHolder& c) {
+             p.add_constraint(*c.constraint, true, 0);
+           }, py::arg("constraint"), "Adds a tron.Constraint on x_T (it must not depend on u).")
+      .def("clear_constraints", [](ProblemHolder& p) { p.clear_constraints(); },
+           "Removes the side constraints added with add_stage_constraint / add_terminal_constraint.")
       .def("is_convex_linear", [](const ProblemHolder& p) { return p.problem->is_convex_linear(); })
       .def("rollout", [](const ProblemHolder& p, py::handle u) {
              const Eigen::MatrixXd uc = trajectory_from_numpy(u, "u", p.problem->horizon(), p.problem->control_dim());

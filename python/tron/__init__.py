@@ -9,14 +9,19 @@ The C++ library through pybind11 (docs/python.md):
   LinearDynamics, QuadraticCost, AffineMaxTerm, abs_control, abs_state, l1_controls,
   l1_states, hinge;
 - experiments: the paper's tasks as ready problems, and run() to run them like `tron run`;
+- control bounds (Problem(u_min=, u_max=), set_control_bounds) and side constraints
+  (LinearProblem(constraints=), or Constraint from LinearConstraint, state_bounds,
+  control_bounds added to any Problem), solved by the augmented Lagrangian;
 - solve(problem, solver="tron", **options) -> Result.
 """
 from . import _tron
 from ._tron import (  # noqa: F401
     AffineMaxTerm,
+    Constraint,
     Cost,
     DualWeights,
     Dynamics,
+    LinearConstraint,
     LinearDynamics,
     MaxTerm,
     Problem,
@@ -25,12 +30,14 @@ from ._tron import (  # noqa: F401
     SmoothCost,
     abs_control,
     abs_state,
+    control_bounds,
     default_options,
     hinge,
     l1_controls,
     l1_states,
     solve,
     solvers,
+    state_bounds,
 )
 
 if hasattr(_tron, "LinearProblem"):

@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// tron.Constraint and the C++ side constraints exposed to Python (LinearConstraint,
+// state_bounds, control_bounds), and the methods of tron.Problem that attach them: a problem
+// with constraints is solved by the augmented Lagrangian (tron.solve).
+#include <pybind11/stl.h>
+
+#include "arrays.hpp"
+#include "holders.hpp"
+
+namespace tron::python {
+
+namespace {
+
+std::shared_ptr<ConstraintHolder> hold(std::unique_ptr<ocp::Constraint> constraint) {
+  auto holder = std::make_shared<ConstraintHolder>();
+  holder->constraint = std::move(constraint);
+  return holder;
+}
+
+// An empty matrix (no columns) for None, else a matrix with any number of rows and columns
+// (the rows are checked against d by LinearConstraint, the columns against the problem when
+// the constraint is added).
+Eigen::MatrixXd coefficients(py::handle v, const std::string& name) {
+  return v.is_none() ? Eigen::MatrixXd() : to_matrix(v, name, kAnySize, kAnySize);
+}
+
+}  // namespace
+
+void ProblemHolder::add_constraint(const ocp::Constraint& constraint, bool terminal, int first_step) {
+  ocp::Constraints updated = constraints ? *constraints : ocp::Constraints();
+  if (terminal) {
+    updated.add_terminal(constraint.clone());
+  } else {
+    updated.add_stage(constraint.clone(), first_step);
+  }
+  const std::string reason = updated.validate(*problem);
+  if (!reason.empty()) throw py::value_error(reason);
+  constraints = std::make_shared<const ocp::Constraints>(std::move(updated));
+}
+
+void bind_constraints(py::module_& m) {
+  py::class_<ConstraintHolder, std::shared_ptr<ConstraintHolder>>(m, "Constraint", R"doc(
+A side constraint of `dim` rows at one step: c(t, x, u) <= 0 (inequality) or h(t, x, u) = 0
+(equality). Built by tron.LinearConstraint, tron.state_bounds or tron.control_bounds; attach it
+with Problem.add_stage_constraint / add_terminal_constraint.)doc")
+      .def_property_readonly("dim", [](const ConstraintHolder& c) { return c.constraint->dim(); })
+      .def_property_readonly("equality", [](const ConstraintHolder& c) {
+             return c.constraint->kind() == ocp::ConstraintKind::kEquality;
+           })
+      .def("values", [](const ConstraintHolder& c, int t, py::handle x, py::handle u) {
+             const Eigen::VectorXd xv = to_vector(x, "x", kAnySize);
+             const Eigen::VectorXd uv = to_vector(u, "u", kAnySize);
+             const std::string reason = c.constraint->validate(static_cast<int>(xv.size()),
+                                                               static_cast<int>(uv.size()));
+             if (!reason.empty()) throw py::value_error(reason);
+             Eigen::VectorXd out(c.constraint->dim());
+             c.constraint->values(t, xv, uv, out);
+             return vector_to_numpy(out);
+           }, py::arg("t"), py::arg("x"), py::arg("u"),
+           "The rows c(t, x, u) (u of shape (0,) at the terminal step).");
+
+  m.def("LinearConstraint", [](py::handle cx, py::handle cu, py::handle d, bool equality) {
+          return hold(std::make_unique<ocp::LinearConstraint>(
+              coefficients(cx, "cx"), coefficients(cu, "cu"), to_vector(d, "d", kAnySize),
+              equality ? ocp::ConstraintKind::kEquality : ocp::ConstraintKind::kInequality));
+        }, py::arg("cx"), py::arg("cu"), py::arg("d"), py::arg("equality") = false, R"doc(
+Rows cx x + cu u <= d (or = d with equality=True): cx (p, <= n) and cu (p, <= m) (missing
+columns are zero; None: no dependence), d (p,). Wrong shapes or non-finite entries raise
+ValueError naming the argument.)doc");
+  m.def("state_bounds", [](py::handle x_min, py::handle x_max) {
+          return hold(ocp::state_bounds(to_vector(x_min, "x_min", kAnySize, false),
+                                        to_vector(x_max, "x_max", kAnySize, false)));
+        }, py::arg("x_min"), py::arg("x_max"), R"doc(
+x_min <= x <= x_max as a constraint with one row per finite bound (entries may be +-inf). Sizes
+that differ, a NaN, x_min[i] > x_max[i] or no finite bound raise ValueError.)doc");
+  m.def("control_bounds", [](py::handle u_min, py::handle u_max) {
+          return hold(ocp::control_bounds(to_vector(u_min, "u_min", kAnySize, false),
+                                          to_vector(u_max, "u_max", kAnySize, false)));
+        }, py::arg("u_min"), py::arg("u_max"), R"doc(
+u_min <= u <= u_max as an ordinary constraint (for the augmented Lagrangian; Problem's
+set_control_bounds keeps a box exactly in every solver instead).)doc");
+}
+
+}  // namespace tron::python
