@@ -40,8 +40,9 @@ void bind_experiments(py::module_& m) {
        }, py::arg("horizon") = experiments::SatelliteTask{}.horizon,
        py::arg("iterations") = experiments::SatelliteTask{}.iterations,
        "Satellite rendezvous (EXPERIMENTS.md section 4): Clohessy-Wiltshire, T = 100, "
-       "1/2|u|^2 + 100|u|_1, convex. u0 = (1, 1, 1); TRON: eta 100, times 0.3 per dual update "
-       "down to 3e-4 (the paper's fixed eta 0.1 is the tron_paper run), duals 0.5.");
+       "1/2|u|^2 + 100|u|_1, convex. u0 = (1, 1, 1); TRON: eta 100, times 0.35 per dual update "
+       "down to 1e-4, inner tolerance 30 times 0.6 per update, stop at the certified gap 1e-6 "
+       "(the paper's fixed eta 0.1 is the tron_paper run), duals 0.5.");
   e.def("needle", [](int horizon, int iterations) {
          experiments::NeedleTask task;
          task.horizon = horizon;
