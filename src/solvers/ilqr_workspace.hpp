@@ -91,6 +91,56 @@ class IlqrWorkspace {
 /// Consecutive steps with a relative decrease below tolerance before iLQR stops (kConverged).
 inline constexpr int kStallLimit = 3;
 
+/// The inverse of a small symmetric matrix H (N fixed; its lower triangle is read) through its
+/// Cholesky factor H = L L', unrolled: inv = L^-T L^-1. False, as Eigen::LLT, when a pivot is
+/// not positive; else *pivot_min and *pivot_max are the smallest and largest diagonal entries
+/// of L. About a third of the instructions of Eigen's LLT followed by its cofactor inverse.
+template <int N>
+bool small_spd_inverse(const Eigen::Matrix<double, N, N>& H,
+                       Eigen::Matrix<double, N, N>& inv,
+                       double* pivot_min,
+                       double* pivot_max) {
+  static_assert(N > 0, "fixed sizes only");
+  double L[N][N];
+  double dinv[N];
+  double lmin = std::numeric_limits<double>::infinity(), lmax = 0.0;
+  for (int j = 0; j < N; ++j) {
+    double s = H(j, j);
+    for (int k = 0; k < j; ++k) s -= L[j][k] * L[j][k];
+    if (s <= 0.0) return false;  // as Eigen::LLT (a NaN pivot passes and propagates)
+    const double l = std::sqrt(s);
+    lmin = std::isnan(l) ? l : std::min(lmin, l);  // a NaN sticks: the rcond test fails on it
+    lmax = std::max(lmax, l);
+    dinv[j] = 1.0 / l;
+    for (int i = j + 1; i < N; ++i) {
+      double v = H(i, j);
+      for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
+      L[i][j] = v * dinv[j];
+    }
+  }
+  // M = L^-1 (lower triangular) by forward substitution, then inv = M' M.
+  double M[N][N];
+  for (int j = 0; j < N; ++j) {
+    M[j][j] = dinv[j];
+    for (int i = j + 1; i < N; ++i) {
+      double v = 0.0;
+      for (int k = j; k < i; ++k) v -= L[i][k] * M[k][j];
+      M[i][j] = v * dinv[i];
+    }
+  }
+  for (int j = 0; j < N; ++j) {
+    for (int i = j; i < N; ++i) {
+      double v = 0.0;
+      for (int k = i; k < N; ++k) v += M[k][i] * M[k][j];
+      inv(i, j) = v;
+      inv(j, i) = v;
+    }
+  }
+  *pivot_min = lmin;
+  *pivot_max = lmax;
+  return true;
+}
+
 template <int Nx, int Nu>
 class IlqrWorkspaceT final : public IlqrWorkspace {
  public:
@@ -607,12 +657,19 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         Vxx_ += tmp_xx_;
         Vxx_ += tmp_xx_.transpose();
       }
-      tmp_xx_ = Vxx_.transpose();
-      Vxx_ += tmp_xx_;
-      Vxx_ *= 0.5;
+      // Vxx is symmetric up to rounding: keep its lower triangle (the one Cholesky reads).
+      symmetrize_from_lower(Vxx_);
       if (!std::isfinite(dV1_)) return false;
     }
     return true;
+  }
+
+  // Copies the strict lower triangle of the square V into its upper one.
+  void symmetrize_from_lower(MatXX& V) const {
+    const int n = static_cast<int>(V.rows());
+    for (int j = 1; j < n; ++j) {
+      for (int i = 0; i < j; ++i) V(i, j) = V(j, i);
+    }
   }
 
   // The gains of step t from Qu_, Qux_, Quu_: k_[t] = -(Quu + mu I)^-1 Qu,
@@ -627,22 +684,27 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     // iteration's k_t were tried: on the thrust-limited satellite's LQ part they ended a cold
     // solve with the regularisation at its maximum, far from the optimum.
     if (problem_.has_control_bounds()) box_k_.setZero();
-    llt_.compute(Quu_reg_);
-    if (llt_.info() != Eigen::Success) return false;
-    if (rcond > 0.0) {
-      const double ratio =
-          llt_.matrixLLT().diagonal().minCoeff() / llt_.matrixLLT().diagonal().maxCoeff();
-      if (!(ratio * ratio > rcond)) return false;
-    }
     VecU& k = k_[t];
     MatUX& K = K_[t];
     if constexpr (Nu != Eigen::Dynamic && Nu <= 4) {
-      // Closed-form inverse of the (positive definite, just checked) small Quu: much cheaper
-      // than Eigen's blocked triangular solves for a matrix right-hand side.
-      Quu_inv_.noalias() = Quu_reg_.inverse();
+      // Explicit inverse of the small Quu from its unrolled Cholesky factor: much cheaper than
+      // Eigen's LLT and blocked triangular solves for a matrix right-hand side.
+      double pivot_min = 0.0, pivot_max = 0.0;
+      if (!small_spd_inverse<Nu>(Quu_reg_, Quu_inv_, &pivot_min, &pivot_max)) return false;
+      if (rcond > 0.0) {
+        const double ratio = pivot_min / pivot_max;
+        if (!(ratio * ratio > rcond)) return false;
+      }
       k.noalias() = -Quu_inv_ * Qu_;
       K.noalias() = -Quu_inv_ * Qux_;
     } else {
+      llt_.compute(Quu_reg_);
+      if (llt_.info() != Eigen::Success) return false;
+      if (rcond > 0.0) {
+        const double ratio =
+            llt_.matrixLLT().diagonal().minCoeff() / llt_.matrixLLT().diagonal().maxCoeff();
+        if (!(ratio * ratio > rcond)) return false;
+      }
       k = llt_.solve(Qu_);
       k *= -1.0;
       K = llt_.solve(Qux_);

@@ -73,6 +73,60 @@ inline double smooth_max2(double g1,
   return g2 + eta * (log_theta2 + std::log1p(r));
 }
 
+// The |a u_i| terms of a step (pieces g = a u_i and -g), smoothed kAbsBatch at a time so that
+// their exponentials and logarithms are one vectorised Eigen exp and log each instead of a libm
+// exp and log1p per term. Unused lanes hold zeros and are ignored.
+constexpr int kAbsBatch = 4;
+using AbsArray = Eigen::Array<double, kAbsBatch, 1>;
+
+struct AbsBatch {
+  int count = 0;
+  AbsArray g = AbsArray::Zero();    // a u_i
+  AbsArray lt1 = AbsArray::Zero();  // log theta of the pieces g and -g
+  AbsArray lt2 = AbsArray::Zero();
+  int index[kAbsBatch] = {0, 0, 0, 0};
+  double a[kAbsBatch] = {0.0, 0.0, 0.0, 0.0};
+
+  void add(double a_i, int i, double u_i, const double* lt) {
+    a[count] = a_i;
+    index[count] = i;
+    g[count] = a_i * u_i;
+    lt1[count] = lt[0];
+    lt2[count] = lt[1];
+    ++count;
+  }
+  void clear() {
+    count = 0;
+    g.setZero();
+    lt1.setZero();
+    lt2.setZero();
+  }
+
+  // Smoothed values eta log(theta_1 e^{g/eta} + theta_2 e^{-g/eta}) summed over the batch, and
+  // the weights of the two pieces (softmax of z = log theta + (g, -g)/eta; the first maximiser
+  // on ties, as core::smooth_max).
+  double smooth(double eta, AbsArray& lambda1, AbsArray& lambda2) const {
+    const AbsArray z1 = lt1 + g / eta;
+    const AbsArray z2 = lt2 - g / eta;
+    const AbsArray gap = -(z1 - z2).abs();  // <= 0
+    // Below -708 exp(gap) < 3.3e-308 (and Eigen's exp clamps its argument): take 0 there,
+    // which keeps denormals out of the arithmetic.
+    const AbsArray r = (gap < -708.0).select(AbsArray::Zero(), gap.exp());
+    const AbsArray s = 1.0 + r;
+    const AbsArray big = s.inverse();
+    const AbsArray small = r * big;
+    // log1p(r) from log(1 + r) with the correction r / ((1 + r) - 1) (exact for s = 1).
+    const AbsArray log1p_r = (s == 1.0).select(r, s.log() * (r / (s - 1.0)));
+    const AbsArray value = eta * (z1.max(z2) + log1p_r);
+    const auto first = z1 >= z2;
+    lambda1 = first.select(big, small);
+    lambda2 = first.select(small, big);
+    double total = 0.0;
+    for (int j = 0; j < count; ++j) total += value[j];
+    return total;
+  }
+};
+
 // Log-weights of the terms of step t, one after another (DualWeights stores them flat).
 inline const double* step_log_theta(const ocp::DualWeights& duals, int t, int terms) {
   return terms > 0 ? duals.log_theta(t, 0).data() : nullptr;
@@ -89,12 +143,17 @@ double SmoothedObjective::value(int t,
   const int terms = cost.num_max_terms();
   const double* log_theta = step_log_theta(*duals_, t, terms);
   double l1 = 0.0, l2 = 0.0;
+  AbsBatch batch;
+  AbsArray lambda1, lambda2;
   for (int i = 0; i < terms; ++i) {
     const detail::TermEntry& e = table_.entry(t, i);
     const int k = e.pieces;
     if (e.kind == detail::TermKind::kControlAbs) {
-      const double au = e.a * u[e.index];
-      total += smooth_max2(au, -au, log_theta[0], log_theta[1], eta_, &l1, &l2);
+      batch.add(e.a, e.index, u[e.index], log_theta);
+      if (batch.count == kAbsBatch) {
+        total += batch.smooth(eta_, lambda1, lambda2);
+        batch.clear();
+      }
     } else {
       const auto g = table_.evaluate(cost, t, i, e, x, u, false, pieces_).g;
       total +=
@@ -103,6 +162,7 @@ double SmoothedObjective::value(int t,
     }
     log_theta += k;
   }
+  if (batch.count > 0) total += batch.smooth(eta_, lambda1, lambda2);
   return total;
 }
 
@@ -127,6 +187,20 @@ double SmoothedObjective::evaluate(int t,
   if (cost.smooth() != nullptr) total = cost.smooth()->add_derivatives(t, x, u, lx, lu, lxx, lux, luu);
   const int terms = cost.num_max_terms();
   const double* log_theta = step_log_theta(*duals_, t, terms);
+  AbsBatch batch;
+  AbsArray lambda1, lambda2;
+  // Gradient a (lambda_1 - lambda_2), curvature (1/eta) 4 a^2 lambda_1 lambda_2 (for the
+  // gradient pass too: it is free here).
+  const auto flush = [&]() {
+    total += batch.smooth(eta_, lambda1, lambda2);
+    for (int j = 0; j < batch.count; ++j) {
+      const double a = batch.a[j];
+      const int r = batch.index[j];
+      lu[r] += a * (lambda1[j] - lambda2[j]);
+      luu(r, r) += 4.0 * a * a * lambda1[j] * lambda2[j] / eta_;
+    }
+    batch.clear();
+  };
   for (int i = 0; i < terms; ++i) {
     const detail::TermEntry& e = table_.entry(t, i);
     const int k = e.pieces;
@@ -134,11 +208,8 @@ double SmoothedObjective::evaluate(int t,
     log_theta += k;
     double l1 = 0.0, l2 = 0.0;
     if (e.kind == detail::TermKind::kControlAbs) {
-      // Gradient a (lambda_1 - lambda_2), curvature (1/eta) 4 a^2 lambda_1 lambda_2.
-      const double au = e.a * u[e.index];
-      total += smooth_max2(au, -au, lt[0], lt[1], eta_, &l1, &l2);
-      lu[e.index] += e.a * (l1 - l2);
-      luu(e.index, e.index) += 4.0 * e.a * e.a * l1 * l2 / eta_;
+      batch.add(e.a, e.index, u[e.index], lt);
+      if (batch.count == kAbsBatch) flush();
       continue;
     }
     const detail::TermPieces p = table_.evaluate(cost, t, i, e, x, u, true, pieces_);
@@ -198,6 +269,7 @@ double SmoothedObjective::evaluate(int t,
     if (hessians && e.curved)
       cost.max_term(i).add_weighted_hessians(t, x, u, lambda, lxx, lux, luu);
   }
+  if (batch.count > 0) flush();
   return total;
 }
 

@@ -7,8 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "solvers/test_models.hpp"
+#include "tron/core/smoothing.hpp"
 #include "tron/solvers/active_piece_objective.hpp"
 #include "tron/testing/derivative_check.hpp"
 
@@ -79,6 +82,65 @@ TEST(SmoothedObjective, DerivativesMatchCentralDifferences) {
         const Eigen::MatrixXd numeric_hess = testing::numeric_jacobian(gradient_of, z, options);
         const double hscale = std::max(1.0, hess.cwiseAbs().maxCoeff());
         EXPECT_LT((hess - numeric_hess).cwiseAbs().maxCoeff() / hscale, 1e-4) << "eta " << eta;
+      }
+    }
+  }
+}
+
+// Six |a_i u_j| terms per step (more than one batch of the vectorised two-piece path, two of
+// them on the same control): value, gradient and curvature against core::smooth_max per term
+// and the closed forms a (lambda_1 - lambda_2), 4 a^2 lambda_1 lambda_2 / eta, at ties, far
+// from the kink (exp underflows) and at random points, with random duals.
+TEST(SmoothedObjective, ManyAbsoluteValueTermsMatchTheSmoothingKernel) {
+  const int n = 2, m = 5;
+  const std::vector<std::pair<int, double>> terms = {{0, 1.0}, {1, 0.5}, {2, 2.0},
+                                                     {3, 0.25}, {4, 1.5}, {1, 3.0}};
+  ocp::Cost stage, terminal;
+  for (const auto& [i, a] : terms) stage.add_max_term(test::abs_control(n, m, i, a));
+  const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Constant(n, m, 0.1);
+  const ocp::Problem problem(3, Eigen::VectorXd::Zero(n),
+                             std::make_unique<test::TestLinear>(A, B, Eigen::VectorXd::Zero(n)),
+                             std::move(stage), std::move(terminal));
+  ocp::DualWeights duals(problem);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  for (Eigen::Index i = 0; i < duals.flat().size(); ++i) duals.flat()[i] = U(rng);
+  for (double eta : {1.0, 1e-2, 1e-6}) {
+    SmoothedObjective objective(problem, duals, eta);
+    for (int trial = 0; trial < 6; ++trial) {
+      const int t = trial % 3;
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(n), u(m);
+      for (int j = 0; j < m; ++j) u[j] = U(rng);
+      if (trial == 0) u.setZero();                     // every term at its kink
+      if (trial == 1) u *= 1e4;                        // far from the kinks
+      if (trial == 2) u[1] = 1e-3 * eta;               // near a tie
+      double value = 0.0;
+      Eigen::VectorXd lu_ref = Eigen::VectorXd::Zero(m);
+      Eigen::MatrixXd luu_ref = Eigen::MatrixXd::Zero(m, m);
+      for (std::size_t k = 0; k < terms.size(); ++k) {
+        const auto [i, a] = terms[k];
+        const Eigen::Vector2d g(a * u[i], -a * u[i]);
+        Eigen::VectorXd lambda(2);
+        value += core::smooth_max(g, duals.log_theta(t, static_cast<int>(k)), eta, lambda);
+        lu_ref[i] += a * (lambda[0] - lambda[1]);
+        luu_ref(i, i) += 4.0 * a * a * lambda[0] * lambda[1] / eta;
+      }
+      Eigen::VectorXd lx(n), lu(m);
+      Eigen::MatrixXd lxx(n, n), lux(m, n), luu(m, m);
+      const double v = objective.derivatives(t, x, u, lx, lu, lxx, lux, luu);
+      const double scale = std::max(1.0, std::abs(value));
+      EXPECT_NEAR(v, value, 1e-13 * scale) << "eta " << eta << " trial " << trial;
+      EXPECT_NEAR(objective.value(t, x, u), value, 1e-13 * scale);
+      EXPECT_TRUE(lx.isZero(0.0));
+      EXPECT_TRUE(lxx.isZero(0.0));
+      EXPECT_TRUE(lux.isZero(0.0));
+      for (int j = 0; j < m; ++j) {
+        EXPECT_NEAR(lu[j], lu_ref[j], 1e-14 * (1.0 + std::abs(lu_ref[j]))) << j;
+        for (int c = 0; c < m; ++c) {
+          EXPECT_NEAR(luu(j, c), luu_ref(j, c), 1e-12 * std::abs(luu_ref(j, c)) + 1e-300)
+              << "eta " << eta << " trial " << trial << " (" << j << ", " << c << ")";
+        }
       }
     }
   }
