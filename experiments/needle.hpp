@@ -8,7 +8,9 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <memory>
 
+#include "tron/ocp/dynamics.hpp"
 #include "tron/ocp/problem.hpp"
 #include "tron/solvers/admm.hpp"
 #include "tron/solvers/ilqr.hpp"
@@ -22,8 +24,9 @@ namespace tron::experiments {
 /// V the SE(3) left Jacobian. Rotations are composed as unit quaternions and mapped back to
 /// the rotation vector (angle in [0, pi]); every function of an angle is written in its square
 /// with a Taylor branch near 0, so values and derivatives stay exact at zero rotation.
-/// Scalar-templated so that automatic differentiation gives the Jacobians.
-/// Use with ocp::make_autodiff_dynamics<6, 3>(NeedleModel{dt}).
+/// Scalar-templated so that automatic differentiation gives the Jacobians
+/// (ocp::make_autodiff_dynamics<6, 3>(NeedleModel{dt})); linearize() gives the same Jacobians
+/// in closed form, about ten times cheaper (NeedleDynamics uses it).
 struct NeedleModel {
   double dt = 0.1;
 
@@ -31,7 +34,63 @@ struct NeedleModel {
   void operator()(const Eigen::Matrix<Scalar, 6, 1>& x,
                   const Eigen::Matrix<Scalar, 3, 1>& u,
                   Eigen::Matrix<Scalar, 6, 1>& x_next) const;
+
+  /// x_next = F(x, u) (the double instance of operator()) and the analytic Jacobians
+  ///   dp'/dp = I,  dp'/dr = -R [dp]x Jr(r),  dp'/du = R d(dp)/du,
+  ///   dr'/dr = Jr(r')^-1 exp([w dt]x)' Jr(r),  dr'/du = Jr(r')^-1 Jr(w dt) d(w dt)/du,
+  /// with R = exp([r]x), Jr the right Jacobian of SO(3)'s exponential
+  /// (exp(r + d) = exp(r) exp(Jr(r) d) to first order) and dp = V(w dt) (0, 0, v dt) the step's
+  /// translation. Singular only where the rotation vector is: at the angle |r'| = pi.
+  void linearize(const Eigen::Matrix<double, 6, 1>& x,
+                 const Eigen::Vector3d& u,
+                 Eigen::Matrix<double, 6, 1>& x_next,
+                 Eigen::Matrix<double, 6, 6>& fx,
+                 Eigen::Matrix<double, 6, 3>& fu) const;
+
+  /// Adds the second-order term of the step, sum_i lambda_i d2F_i/d(x,u)^2, to hxx (6 x 6),
+  /// hux (3 x 6), huu (3 x 3): what a DDP backward pass adds to Q with lambda = V_x at t + 1
+  /// (docs/benchmarks.md, "Needle": Gauss-Newton iLQR drops it, which is why it converges
+  /// only linearly on this task). Exact: forward-mode autodiff of linearize()'s closed forms,
+  /// about 47 k instructions per step, 20 times linearize(): a reference for a closed form,
+  /// too slow to pay for DDP's fewer iterations. Not used by the library's iLQR.
+  void add_second_order(const Eigen::Matrix<double, 6, 1>& x,
+                        const Eigen::Vector3d& u,
+                        const Eigen::Matrix<double, 6, 1>& lambda,
+                        Eigen::Matrix<double, 6, 6>& hxx,
+                        Eigen::Matrix<double, 3, 6>& hux,
+                        Eigen::Matrix3d& huu) const;
 };
+
+/// The needle as ocp::Dynamics with NeedleModel::linearize()'s analytic Jacobians (an analytic
+/// override of the autodiff path: the Dynamics interface implemented directly).
+class NeedleDynamics final : public ocp::Dynamics {
+ public:
+  explicit NeedleDynamics(NeedleModel model = NeedleModel()) : model_(model) {}
+
+  int state_dim() const override { return 6; }
+  int control_dim() const override { return 3; }
+  void step(int t,
+            const Eigen::Ref<const Eigen::VectorXd>& x,
+            const Eigen::Ref<const Eigen::VectorXd>& u,
+            Eigen::Ref<Eigen::VectorXd> x_next) const override;
+  void linearize(int t,
+                 const Eigen::Ref<const Eigen::VectorXd>& x,
+                 const Eigen::Ref<const Eigen::VectorXd>& u,
+                 Eigen::Ref<Eigen::VectorXd> x_next,
+                 Eigen::Ref<Eigen::MatrixXd> fx,
+                 Eigen::Ref<Eigen::MatrixXd> fu) const override;
+  std::unique_ptr<ocp::Dynamics> clone() const override {
+    return std::make_unique<NeedleDynamics>(*this);
+  }
+  const NeedleModel& model() const { return model_; }
+
+ private:
+  NeedleModel model_;
+};
+
+/// ocp::make_autodiff_dynamics<6, 3>(model): the needle's Jacobians by automatic
+/// differentiation (the reference for NeedleDynamics' closed forms).
+std::unique_ptr<ocp::Dynamics> make_needle_autodiff_dynamics(const NeedleModel& model);
 
 /// The needle task with EXPERIMENTS.md's settings; `iterations` may be lowered for tests.
 struct NeedleTask {
@@ -43,7 +102,10 @@ struct NeedleTask {
   double admm_rho = 100.0;
   /// The paper's fixed eta (EXPERIMENTS.md), used by paper_tron_options().
   double tron_paper_eta = 0.3;
-  double tron_eta = 0.3;
+  /// TRON's first eta. 0.2 rather than the paper's 0.3: 247 instead of 266 inner iterations
+  /// (docs/benchmarks.md, "Needle"), and it ends at the better of the two local optima the
+  /// schedules reach (128.697 instead of 128.836, 96 zeros either way).
+  double tron_eta = 0.2;
   /// eta_{k+1} = max(tron_eta_min, tron_eta_decrease * eta_k). The paper keeps eta fixed
   /// (tron_eta_decrease = 1); a geometric decrease (Algorithm 1's schedule) is the default here
   /// because with eta fixed the iteration budget ends with near-zeros at 1e-7 instead of exact
@@ -55,8 +117,12 @@ struct NeedleTask {
   /// budget polishing digits that the task does not report.
   double tron_stationarity_tolerance = 1e-6;
   /// Inner iLQR iterations per dual update at most (the early outer iterations do not need a
-  /// converged inner solve).
-  int tron_max_inner_iterations = 20;
+  /// converged inner solve). With tron_eta = 0.2: caps 22-30 take 241-247 inner iterations
+  /// (11 dual updates), 20 takes 268 (15), 35 takes 267.
+  int tron_max_inner_iterations = 25;
+  /// The dynamics' Jacobians in closed form (NeedleDynamics); false: by automatic
+  /// differentiation of NeedleModel (the same values to rounding, about ten times the work).
+  bool analytic_jacobians = true;
 
   /// min sum_{t<T} [ 1/2 (u-ubar)'R(u-ubar) + 10|w_t| ] + sum_{0<t<T} B(p_t)
   ///     + 1/2 (x_T - g)'Q(x_T - g),  Q = 100 I, R = diag(1.5, 0.5, 1), ubar = (0.9, 0, 1),
@@ -65,7 +131,7 @@ struct NeedleTask {
   ocp::Problem problem() const;
   /// (0.45, 0, 0) at every step.
   ocp::ControlTrajectory initial_controls() const;
-  /// Duals (0.55, 0.45), eta from 0.3 (schedule above), `iterations` outer iterations.
+  /// Duals (0.55, 0.45), eta from tron_eta (schedule above), `iterations` outer iterations.
   solvers::TronIlqrOptions tron_options() const;
   /// The paper's own TRON setting: tron_options() with eta fixed at tron_paper_eta.
   solvers::TronIlqrOptions paper_tron_options() const;
@@ -121,12 +187,36 @@ Eigen::Matrix<Scalar, 3, 1> cross(const Eigen::Matrix<Scalar, 3, 1>& a,
                                      a(0) * b(1) - a(1) * b(0));
 }
 
+// Intermediate values of one step that the closed-form Jacobians reuse (needle.cpp): the
+// half-angle terms of r and of the step's rotation, its left-Jacobian coefficients, and the
+// next orientation's quaternion (nw >= 0, s = |nv|; s is set only when |nv|^2 >= 1e-8).
+template <typename Scalar>
+struct NeedleStepParts {
+  Scalar s_r, qw, b, c, s_w, dw, nw, s;
+};
+
+template <typename Scalar>
+void needle_step(double dt,
+                 const Eigen::Matrix<Scalar, 6, 1>& x,
+                 const Eigen::Matrix<Scalar, 3, 1>& u,
+                 Eigen::Matrix<Scalar, 6, 1>& x_next,
+                 NeedleStepParts<Scalar>* parts);
+
 }  // namespace detail
 
 template <typename Scalar>
 void NeedleModel::operator()(const Eigen::Matrix<Scalar, 6, 1>& x,
-                       const Eigen::Matrix<Scalar, 3, 1>& u,
-                       Eigen::Matrix<Scalar, 6, 1>& x_next) const {
+                             const Eigen::Matrix<Scalar, 3, 1>& u,
+                             Eigen::Matrix<Scalar, 6, 1>& x_next) const {
+  detail::needle_step<Scalar>(dt, x, u, x_next, nullptr);
+}
+
+template <typename Scalar>
+void detail::needle_step(double dt,
+                         const Eigen::Matrix<Scalar, 6, 1>& x,
+                         const Eigen::Matrix<Scalar, 3, 1>& u,
+                         Eigen::Matrix<Scalar, 6, 1>& x_next,
+                         NeedleStepParts<Scalar>* parts) {
   using std::atan2;
   using std::sqrt;
   using Vec3 = Eigen::Matrix<Scalar, 3, 1>;
@@ -136,12 +226,20 @@ void NeedleModel::operator()(const Eigen::Matrix<Scalar, 6, 1>& x,
   Scalar s_r, qw;
   detail::half_angle<Scalar>(r.squaredNorm(), s_r, qw);
   const Vec3 qv = s_r * r;
+  if (parts != nullptr) {
+    parts->s_r = s_r;
+    parts->qw = qw;
+  }
   // The step's rotation vector omega dt and translation V (0, 0, v dt).
   const Vec3 omega(u(0) * u(2) * dt, Scalar(0.0), u(1) * dt);
   const Vec3 linear(Scalar(0.0), Scalar(0.0), u(0) * dt);
   const Scalar a2 = omega.squaredNorm();
   Scalar b, c;
   detail::left_jacobian_coefficients<Scalar>(a2, b, c);
+  if (parts != nullptr) {
+    parts->b = b;
+    parts->c = c;
+  }
   const Vec3 wl = detail::cross<Scalar>(omega, linear);
   const Vec3 dp = linear + b * wl + c * detail::cross<Scalar>(omega, wl);
   // p_{t+1} = p_t + R_t dp (quaternion rotation).
@@ -151,6 +249,10 @@ void NeedleModel::operator()(const Eigen::Matrix<Scalar, 6, 1>& x,
   // q_{t+1} = q_t * q_step.
   Scalar s_w, dw;
   detail::half_angle<Scalar>(a2, s_w, dw);
+  if (parts != nullptr) {
+    parts->s_w = s_w;
+    parts->dw = dw;
+  }
   const Vec3 dv = s_w * omega;
   Scalar nw = qw * dw - qv.dot(dv);
   Vec3 nv = qw * dv + dw * qv + detail::cross<Scalar>(qv, dv);
@@ -168,7 +270,9 @@ void NeedleModel::operator()(const Eigen::Matrix<Scalar, 6, 1>& x,
     const Scalar s = sqrt(s2);
     // Both arguments plain Scalars: picks ocp/autodiff.hpp's allocation-free atan2.
     factor = 2.0 * atan2(Scalar(s), Scalar(nw)) / s;
+    if (parts != nullptr) parts->s = s;
   }
+  if (parts != nullptr) parts->nw = nw;
   x_next.template tail<3>() = factor * nv;
 }
 
