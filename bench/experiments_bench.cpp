@@ -42,9 +42,9 @@ bool consistent(const ocp::Problem& problem, const solvers::TrajectoryResult& r,
   return false;
 }
 
+// TRON on `task` with its own settings, the solver built once outside the timed loop.
 template <class Task>
-void tron_task(benchmark::State& state) {
-  const Task task;
+void run_tron(benchmark::State& state, const Task& task) {
   const ocp::Problem problem = task.problem();
   solvers::TronIlqr solver(problem, task.tron_options());
   const ocp::ControlTrajectory u0 = task.initial_controls();
@@ -58,6 +58,11 @@ void tron_task(benchmark::State& state) {
   std::snprintf(label, sizeof(label), "objective %.8g, %d outer / %d inner, %s", r.objective,
                 r.iterations, r.inner_iterations, std::string(core::to_string(r.status)).c_str());
   state.SetLabel(label);
+}
+
+template <class Task>
+void tron_task(benchmark::State& state) {
+  run_tron(state, Task());
 }
 
 template <class Task>
@@ -96,19 +101,7 @@ void admm_task(benchmark::State& state) {
 void needle_tron_autodiff(benchmark::State& state) {
   experiments::NeedleTask task;
   task.analytic_jacobians = false;
-  const ocp::Problem problem = task.problem();
-  solvers::TronIlqr solver(problem, task.tron_options());
-  const ocp::ControlTrajectory u0 = task.initial_controls();
-  solvers::TrajectoryResult r;
-  for (auto _ : state) {
-    solver.solve(u0, r);
-    keep(r.objective);
-  }
-  if (!consistent(problem, r, state)) return;
-  char label[128];
-  std::snprintf(label, sizeof(label), "objective %.8g, %d outer / %d inner", r.objective,
-                r.iterations, r.inner_iterations);
-  state.SetLabel(label);
+  run_tron(state, task);
 }
 
 // One linearisation of the needle's dynamics per step along the initial rollout (100 steps
