@@ -65,12 +65,11 @@ void tron_task(benchmark::State& state) {
   run_tron(state, Task());
 }
 
-template <class Task>
-void ilqr_task(benchmark::State& state) {
-  const Task task;
-  const ocp::Problem problem = task.problem();
-  solvers::Ilqr solver(problem, task.ilqr_options());
-  const ocp::ControlTrajectory u0 = task.initial_controls();
+// A baseline solver built once from `options`, solving from the task's initial controls.
+template <class Solver, class Options>
+void run_baseline(benchmark::State& state, const ocp::Problem& problem, const Options& options,
+                  const ocp::ControlTrajectory& u0) {
+  Solver solver(problem, options);
   double objective = 0.0;
   for (auto _ : state) {
     objective = solver.solve(u0).objective;
@@ -82,19 +81,15 @@ void ilqr_task(benchmark::State& state) {
 }
 
 template <class Task>
+void ilqr_task(benchmark::State& state) {
+  const Task task;
+  run_baseline<solvers::Ilqr>(state, task.problem(), task.ilqr_options(), task.initial_controls());
+}
+
+template <class Task>
 void admm_task(benchmark::State& state) {
   const Task task;
-  const ocp::Problem problem = task.problem();
-  solvers::Admm solver(problem, task.admm_options());
-  const ocp::ControlTrajectory u0 = task.initial_controls();
-  double objective = 0.0;
-  for (auto _ : state) {
-    objective = solver.solve(u0).objective;
-    keep(objective);
-  }
-  char label[64];
-  std::snprintf(label, sizeof(label), "objective %.8g", objective);
-  state.SetLabel(label);
+  run_baseline<solvers::Admm>(state, task.problem(), task.admm_options(), task.initial_controls());
 }
 
 // The needle with autodiff Jacobians of NeedleModel instead of NeedleDynamics' closed forms.
