@@ -125,9 +125,12 @@ void needle_linearize(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * task.horizon);
 }
 
-// NeedleModel::add_second_order (sum_i lambda_i d2F_i, what DDP would add) per step along the
-// same trajectory as needle_linearize, lambda = ones (100 steps per benchmark iteration).
+// sum_i lambda_i d2F_i (what DDP adds) per step along the same trajectory as needle_linearize,
+// lambda = ones (100 steps per benchmark iteration): argument 1 = the closed form
+// (NeedleModel::add_second_order_analytic, what NeedleDynamics gives DDP), 0 = the autodiff
+// reference (NeedleModel::add_second_order).
 void needle_second_order(benchmark::State& state) {
+  const bool analytic = state.range(0) != 0;
   const experiments::NeedleTask task;
   const ocp::Problem problem = task.problem();
   ocp::ControlTrajectory u = task.initial_controls();
@@ -147,7 +150,11 @@ void needle_second_order(benchmark::State& state) {
     hux.setZero();
     huu.setZero();
     for (int t = 0; t < task.horizon; ++t) {
-      model.add_second_order(x.col(t), u.col(t), lambda, hxx, hux, huu);
+      if (analytic) {
+        model.add_second_order_analytic(x.col(t), u.col(t), lambda, hxx, hux, huu);
+      } else {
+        model.add_second_order(x.col(t), u.col(t), lambda, hxx, hux, huu);
+      }
     }
     benchmark::DoNotOptimize(hxx.data());
     benchmark::DoNotOptimize(hux.data());
@@ -165,7 +172,7 @@ BENCHMARK_TEMPLATE(tron_task, NeedleTask)->Name("Experiments/Needle/tron")->Unit
 BENCHMARK_TEMPLATE(tron_task, SatelliteTask)->Name("Experiments/Satellite/tron")->Unit(benchmark::kMillisecond);
 BENCHMARK(needle_tron_autodiff)->Name("Experiments/Needle/tron_autodiff")->Unit(benchmark::kMillisecond);
 BENCHMARK(needle_linearize)->Name("Experiments/Needle/linearize")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
-BENCHMARK(needle_second_order)->Name("Experiments/Needle/second_order")->Unit(benchmark::kMicrosecond);
+BENCHMARK(needle_second_order)->Name("Experiments/Needle/second_order")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(ilqr_task, DiffDriveTask)->Name("Experiments/DiffDrive/ilqr")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(ilqr_task, NeedleTask)->Name("Experiments/Needle/ilqr")->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(ilqr_task, SatelliteTask)->Name("Experiments/Satellite/ilqr")->Unit(benchmark::kMillisecond);

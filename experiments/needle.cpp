@@ -223,7 +223,326 @@ void needle_jacobians(double dt,
   fu.template bottomRows<3>().noalias() = jr_inverse * jr_domega;
 }
 
+// ---- The second-order term in closed form (NeedleModel::add_second_order_analytic) ----
+//
+// The step through its quaternions: with q = q(r) the orientation's unit quaternion,
+// y = (o0, o2, L) = (v k dt, w dt, v dt) and p(y) = q(omega), omega = (o0, 0, o2), the step's,
+//   lambda'F = lambda_p'p + Phi(q(r), y(u)),
+//   Phi(q, y) = lambda_p' Rot(q) dp(y) + lambda_r' Log(s q (x) p(y)),
+// Rot(q) = (qw^2 - |qv|^2) I + 2 qv qv' + 2 qw [qv]x (the rotation of a unit quaternion,
+// quadratic in q), dp(y) the step's translation, (x) the quaternion product, s = +-1 the
+// sign that keeps the product's scalar part >= 0 and Log(n) = G(nw, |nv|^2) nv with
+// G = 2 atan2(|nv|, nw)/|nv|. The Hessian of lambda'F in (r, u) is then the chain rule through
+// q(r) and y(u): Jq' Phi_qq Jq + sum_i Phi_q,i Hess q_i, Jq' Phi_qy Jy, and
+// Jy' Phi_yy Jy + Phi_o0 dt (e_v e_k' + e_k e_v') (o0 = v k dt is the one curved entry of
+// y(u)); nothing depends on p to second order. Every function of an angle is a function of
+// its square, with series below 1e-2, as in the step.
+
+using Vec4 = Eigen::Vector4d;
+using Mat4 = Eigen::Matrix4d;
+using Mat43 = Eigen::Matrix<double, 4, 3>;
+
+// S = sin(th/2)/th and C = cos(th/2) as functions of rho = th^2, with dS/drho and
+// d2S/drho2 (dC/drho = -S/4, d2C/drho2 = -S'/4).
+struct HalfAngle {
+  double S, C, S1, S2;
+};
+
+HalfAngle half_angle_with_slopes(double rho) {
+  HalfAngle h;
+  if (rho < 1e-2) {
+    // S = sum_k (-1)^k rho^k / (2 4^k (2k+1)!), C = sum_k (-1)^k rho^k / (4^k (2k)!).
+    constexpr double s5 = 81749606400.0, s6 = 51011754393600.0;
+    h.S = 0.5 - rho * (1.0 / 48.0 - rho * (1.0 / 3840.0 - rho * (1.0 / 645120.0 -
+                                                                   rho / 185794560.0)));
+    h.C = 1.0 - rho * (1.0 / 8.0 - rho * (1.0 / 384.0 - rho * (1.0 / 46080.0 -
+                                                                 rho / 10321920.0)));
+    h.S1 = -1.0 / 48.0 +
+           rho * (2.0 / 3840.0 -
+                  rho * (3.0 / 645120.0 - rho * (4.0 / 185794560.0 - rho * (5.0 / s5))));
+    h.S2 = 2.0 / 3840.0 -
+           rho * (6.0 / 645120.0 -
+                  rho * (12.0 / 185794560.0 - rho * (20.0 / s5 - rho * (30.0 / s6))));
+  } else {
+    const double th = std::sqrt(rho);
+    h.S = std::sin(0.5 * th) / th;
+    h.C = std::cos(0.5 * th);
+    h.S1 = (h.C - 2.0 * h.S) / (4.0 * rho);
+    h.S2 = -(0.25 * h.S + 6.0 * h.S1) / (4.0 * rho);
+  }
+  return h;
+}
+
+// The unit quaternion q(r) = (C, S r) of the rotation vector r, its Jacobian J (4 x 3) and
+// the weighted Hessian sum_i c_i d2q_i/dr2 (3 x 3) for given weights c (4).
+struct QuaternionMap {
+  Vec4 q;
+  Mat43 J;
+  HalfAngle h;
+  Eigen::Vector3d r;
+  double rho;
+
+  explicit QuaternionMap(const Eigen::Vector3d& rv) : r(rv), rho(rv.squaredNorm()) {
+    h = half_angle_with_slopes(rho);
+    q(0) = h.C;
+    q.tail<3>() = h.S * r;
+    J.row(0) = (-0.5 * h.S) * r.transpose();  // 2 dC/drho r'
+    J.bottomRows<3>() = (2.0 * h.S1) * (r * r.transpose());
+    J.bottomRows<3>().diagonal().array() += h.S;
+  }
+
+  // c_w (2 C' I + 4 C'' r r') + 2 S' (c_v r' + r c_v') + (c_v . r)(2 S' I + 4 S'' r r').
+  Eigen::Matrix3d weighted_hessian(const Vec4& c) const {
+    const Eigen::Vector3d cv = c.tail<3>();
+    const double cr = cv.dot(r);
+    const double diag = -0.5 * h.S * c(0) + 2.0 * h.S1 * cr;
+    const double rr = -h.S1 * c(0) + 4.0 * h.S2 * cr;
+    Eigen::Matrix3d H = rr * (r * r.transpose());
+    H.noalias() += (2.0 * h.S1) * (cv * r.transpose() + r * cv.transpose());
+    H.diagonal().array() += diag;
+    return H;
+  }
+};
+
+// b = (1 - cos th)/th^2 and c = (th - sin th)/th^3 as functions of rho = th^2 with their first
+// and second derivatives in rho.
+struct LeftJacobianSlopes {
+  double b, c, db, dc, d2b, d2c;
+};
+
+LeftJacobianSlopes left_jacobian_slopes(double rho) {
+  const RotationCoefficients<double> k = rotation_coefficients(rho);
+  LeftJacobianSlopes s;
+  s.b = k.b;
+  s.c = k.c;
+  coefficient_slopes(rho, k, s.db, s.dc);
+  if (rho < 1e-2) {
+    // b = sum_k (-1)^k rho^k / (2k+2)!, c = sum_k (-1)^k rho^k / (2k+3)!.
+    s.d2b = 2.0 / 720.0 -
+            rho * (6.0 / 40320.0 -
+                   rho * (12.0 / 3628800.0 - rho * (20.0 / 479001600.0 - rho * (30.0 / 87178291200.0))));
+    s.d2c = 2.0 / 5040.0 -
+            rho * (6.0 / 362880.0 -
+                   rho * (12.0 / 39916800.0 -
+                          rho * (20.0 / 6227020800.0 - rho * (30.0 / 1307674368000.0))));
+  } else {
+    // da/drho = (cos th - a)/(2 rho), cos th = 1 - rho b; then b'' = (a' - 4 b')/(2 rho),
+    // c'' = (b' - 5 c')/(2 rho).
+    const double da = (1.0 - rho * k.b - k.a) / (2.0 * rho);
+    s.d2b = (da - 4.0 * s.db) / (2.0 * rho);
+    s.d2c = (s.db - 5.0 * s.dc) / (2.0 * rho);
+  }
+  return s;
+}
+
+// q (x) p = Q(p) q = P(q) p.
+Mat4 left_product_matrix(const Vec4& q) {  // P(q)
+  Mat4 P;
+  P << q(0), -q(1), -q(2), -q(3),  //
+      q(1), q(0), -q(3), q(2),     //
+      q(2), q(3), q(0), -q(1),     //
+      q(3), -q(2), q(1), q(0);
+  return P;
+}
+
+Mat4 right_product_matrix(const Vec4& p) {  // Q(p)
+  Mat4 Q;
+  Q << p(0), -p(1), -p(2), -p(3),  //
+      p(1), p(0), p(3), -p(2),     //
+      p(2), -p(3), p(0), p(1),     //
+      p(3), p(2), -p(1), p(0);
+  return Q;
+}
+
+// Adds the rotation vector's block of sum_i lambda_i d2F_i/dx2 to hrr, d2/du dr to hur and
+// d2/du2 to huu (every other entry of the Hessian is zero: F is affine in p).
+void add_needle_curvature(double dt,
+                          const Eigen::Matrix<double, 6, 1>& x,
+                          const Eigen::Vector3d& u,
+                          const Eigen::Matrix<double, 6, 1>& lambda,
+                          Eigen::Matrix3d& hrr,
+                          Eigen::Matrix3d& hur,
+                          Eigen::Matrix3d& huu) {
+  const double v = u(0), w = u(1), k = u(2);
+  const Eigen::Vector3d lp = lambda.head<3>(), lr = lambda.tail<3>();
+  const QuaternionMap qr(Eigen::Vector3d(x.tail<3>()));
+  const Vec4& q = qr.q;
+
+  // The step: y = (o0, o2, L), its translation dp(y) with Jacobian Jd, its quaternion p(y).
+  const double o0 = v * k * dt, o2 = w * dt, L = v * dt;
+  const Eigen::Vector3d omega(o0, 0.0, o2);
+  const QuaternionMap qo(omega);
+  const double a2 = qo.rho;
+  const LeftJacobianSlopes j = left_jacobian_slopes(a2);
+  const Eigen::Vector3d dp(j.c * o0 * o2 * L, -j.b * o0 * L, L * (1.0 - j.c * o0 * o0));
+  Eigen::Matrix3d Jd;  // d(dp)/d(o0, o2, L)
+  Jd << L * o2 * (j.c + 2.0 * o0 * o0 * j.dc), L * o0 * (j.c + 2.0 * o2 * o2 * j.dc),
+      j.c * o0 * o2,  //
+      -L * (j.b + 2.0 * o0 * o0 * j.db), -2.0 * L * o0 * o2 * j.db, -j.b * o0,  //
+      -2.0 * L * o0 * (j.c + o0 * o0 * j.dc), -2.0 * L * o0 * o0 * o2 * j.dc,
+      1.0 - j.c * o0 * o0;
+  Mat43 Jp = Mat43::Zero();  // dp(y)/dy: omega = (o0, 0, o2), nothing in L
+  Jp.col(0) = qo.J.col(0);
+  Jp.col(1) = qo.J.col(2);
+
+  // Position part lambda_p' Rot(q) dp = q' M q, M = [[l.d, (d x l)'], [d x l, l d' + d l' - (l.d) I]].
+  const double ld = lp.dot(dp);
+  const Eigen::Vector3d dxl = detail::cross<double>(dp, lp);
+  Mat4 M;
+  M(0, 0) = ld;
+  M.block<3, 1>(1, 0) = dxl;
+  M.block<1, 3>(0, 1) = dxl.transpose();
+  M.bottomRightCorner<3, 3>() = lp * dp.transpose() + dp * lp.transpose();
+  M.bottomRightCorner<3, 3>().diagonal().array() -= ld;
+  const Vec4 Mq = M * q;
+  // beta = Rot(q)' lambda_p = d(q'Mq)/d(dp); column i of d(2 M q)/d(dp) is 2 M(lambda_p, e_i) q.
+  const double qw = q(0);
+  const Eigen::Vector3d qv = q.tail<3>();
+  const Eigen::Vector3d beta =
+      (qw * qw - qv.squaredNorm()) * lp + 2.0 * qv.dot(lp) * qv +
+      2.0 * qw * detail::cross<double>(lp, qv);
+  Mat43 Mqd;
+  const double lq = lp.dot(qv);
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d ei = Eigen::Vector3d::Unit(i);
+    const Eigen::Vector3d eil = detail::cross<double>(ei, lp);
+    Mqd(0, i) = 2.0 * (lp(i) * qw + eil.dot(qv));
+    Mqd.block<3, 1>(1, i) = 2.0 * (qw * eil + qv(i) * lp + lq * ei - lp(i) * qv);
+  }
+
+  // Rotation part lambda_r' Log(n), n = s q (x) p: gradient mu and Hessian Lam in n.
+  const Vec4& pq = qo.q;
+  const Mat4 P = left_product_matrix(q);
+  const Mat4 Q = right_product_matrix(pq);
+  Vec4 n = P * pq;
+  double sign = 1.0;
+  if (n(0) < 0.0) {
+    n = -n;
+    sign = -1.0;
+  }
+  const double nw = n(0);
+  const Eigen::Vector3d nv = n.tail<3>();
+  const double sigma = nv.squaredNorm();
+  const double N2 = nw * nw + sigma;
+  double G, Gs, Gss;  // G and its derivatives in sigma = |nv|^2
+  const double z = sigma / (nw * nw);
+  if (z < 1e-2) {
+    // G = (2/nw) A(z), A(z) = atan(sqrt z)/sqrt z = sum_k (-1)^k z^k/(2k+1).
+    // Horner in z, terms up to z^8 (A, A') and z^7 (A''): truncation below 1e-15 relative
+    // for z < 1e-2.
+    const auto sgn = [](int i) { return i % 2 == 0 ? 1.0 : -1.0; };
+    double A = 1.0 / 17.0, A1 = 8.0 / 17.0, A2 = -72.0 / 19.0;
+    for (int i = 7; i >= 0; --i) A = sgn(i) / (2 * i + 1) + z * A;
+    for (int i = 7; i >= 1; --i) A1 = sgn(i) * i / (2 * i + 1) + z * A1;
+    for (int i = 8; i >= 2; --i) A2 = sgn(i) * i * (i - 1) / (2 * i + 1) + z * A2;
+    const double nw2 = nw * nw;
+    G = 2.0 * A / nw;
+    Gs = 2.0 * A1 / (nw2 * nw);
+    Gss = 2.0 * A2 / (nw2 * nw2 * nw);
+  } else {
+    const double sn = std::sqrt(sigma);
+    G = 2.0 * std::atan2(sn, nw) / sn;
+    Gs = (nw / N2 - 0.5 * G) / sigma;
+    Gss = -(nw / (N2 * N2) + 1.5 * Gs) / sigma;
+  }
+  const double Gw = -2.0 / N2, Gww = 4.0 * nw / (N2 * N2), Gws = 2.0 / (N2 * N2);
+  const double hr = lr.dot(nv);
+  Vec4 mu;
+  mu(0) = Gw * hr;
+  mu.tail<3>() = (2.0 * Gs * hr) * nv + G * lr;
+  Mat4 Lam;
+  Lam(0, 0) = Gww * hr;
+  const Eigen::Vector3d lwv = (2.0 * Gws * hr) * nv + Gw * lr;
+  Lam.block<3, 1>(1, 0) = lwv;
+  Lam.block<1, 3>(0, 1) = lwv.transpose();
+  Lam.bottomRightCorner<3, 3>() = (4.0 * Gss * hr) * (nv * nv.transpose()) +
+                                  (2.0 * Gs) * (nv * lr.transpose() + lr * nv.transpose());
+  Lam.bottomRightCorner<3, 3>().diagonal().array() += 2.0 * Gs * hr;
+  // d2(mu' (q (x) p))/dq dp (times the sign).
+  const double mw = sign * mu(0);
+  const Eigen::Vector3d mv = sign * mu.tail<3>();
+  Mat4 C;
+  C(0, 0) = mw;
+  C.block<1, 3>(0, 1) = mv.transpose();
+  C.block<3, 1>(1, 0) = mv;
+  C.bottomRightCorner<3, 3>() << -mw, mv(2), -mv(1),  //
+      -mv(2), -mw, mv(0),                              //
+      mv(1), -mv(0), -mw;
+
+  // Phi's derivatives in (q, p) and then in (q, y).
+  const Vec4 Phi_q = 2.0 * Mq + sign * (Q.transpose() * mu);
+  const Vec4 nu = sign * (P.transpose() * mu);  // Phi_p
+  const Mat4 LamQ = Lam * Q, LamP = Lam * P;
+  const Mat4 Phi_qq = 2.0 * M + Q.transpose() * LamQ;
+  const Mat4 Phi_qp = Q.transpose() * LamP + C;
+  const Mat4 Phi_pp = P.transpose() * LamP;
+  Mat43 Phi_qy = Mqd * Jd;
+  Phi_qy.noalias() += Phi_qp * Jp;
+  Eigen::Matrix3d Phi_yy = Jp.transpose() * Phi_pp * Jp;
+  // p(y)'s weighted Hessian: omega-space (o0, o2) entries only.
+  const Eigen::Matrix3d Hp = qo.weighted_hessian(nu);
+  Phi_yy(0, 0) += Hp(0, 0);
+  Phi_yy(0, 1) += Hp(0, 2);
+  Phi_yy(1, 0) += Hp(2, 0);
+  Phi_yy(1, 1) += Hp(2, 2);
+  // dp(y)'s weighted Hessian: beta'dp = L h(o0, o2), h = P c + B b + beta_2 with
+  // P = beta0 o0 o2 - beta2 o0^2 and B = -beta1 o0, b and c functions of o0^2 + o2^2.
+  {
+    const double Pc = beta(0) * o0 * o2 - beta(2) * o0 * o0, Bb = -beta(1) * o0;
+    const double P0 = beta(0) * o2 - 2.0 * beta(2) * o0, P2 = beta(0) * o0;
+    const double P00 = -2.0 * beta(2), P02 = beta(0);
+    const double B0 = -beta(1);
+    const double h0 = P0 * j.c + 2.0 * o0 * Pc * j.dc + B0 * j.b + 2.0 * o0 * Bb * j.db;
+    const double h2 = P2 * j.c + 2.0 * o2 * Pc * j.dc + 2.0 * o2 * Bb * j.db;
+    const double h00 = P00 * j.c + 4.0 * P0 * o0 * j.dc + Pc * (2.0 * j.dc + 4.0 * o0 * o0 * j.d2c) +
+                       4.0 * B0 * o0 * j.db + Bb * (2.0 * j.db + 4.0 * o0 * o0 * j.d2b);
+    const double h02 = P02 * j.c + 2.0 * (P0 * o2 + P2 * o0) * j.dc + Pc * 4.0 * o0 * o2 * j.d2c +
+                       2.0 * B0 * o2 * j.db + Bb * 4.0 * o0 * o2 * j.d2b;
+    const double h22 = 4.0 * P2 * o2 * j.dc + Pc * (2.0 * j.dc + 4.0 * o2 * o2 * j.d2c) +
+                       Bb * (2.0 * j.db + 4.0 * o2 * o2 * j.d2b);
+    Phi_yy(0, 0) += L * h00;
+    Phi_yy(0, 1) += L * h02;
+    Phi_yy(1, 0) += L * h02;
+    Phi_yy(1, 1) += L * h22;
+    Phi_yy(0, 2) += h0;
+    Phi_yy(2, 0) += h0;
+    Phi_yy(1, 2) += h2;
+    Phi_yy(2, 1) += h2;
+  }
+  const double Phi_o0 = Jd.col(0).dot(beta) + Jp.col(0).dot(nu);
+
+  // Back to (r, u): y = (v k dt, w dt, v dt).
+  Eigen::Matrix3d Jy;
+  Jy << k * dt, 0.0, v * dt,  //
+      0.0, dt, 0.0,           //
+      dt, 0.0, 0.0;
+  const Mat43 Phi_qq_Jq = Phi_qq * qr.J;
+  Eigen::Matrix3d H = qr.J.transpose() * Phi_qq_Jq;
+  H += qr.weighted_hessian(Phi_q);
+  const Eigen::Matrix3d Phi_ry = qr.J.transpose() * Phi_qy;  // d2/dr dy
+  hur.noalias() += Jy.transpose() * Phi_ry.transpose();
+  const Eigen::Matrix3d Phi_yy_Jy = Phi_yy * Jy;
+  Eigen::Matrix3d Huu = Jy.transpose() * Phi_yy_Jy;
+  Huu(0, 2) += Phi_o0 * dt;
+  Huu(2, 0) += Phi_o0 * dt;
+  // Symmetric up to rounding: add the symmetric parts, so the blocks stay exactly symmetric.
+  hrr += 0.5 * (H + H.transpose());
+  huu += 0.5 * (Huu + Huu.transpose());
+}
+
 }  // namespace
+
+void NeedleModel::add_second_order_analytic(const Eigen::Matrix<double, 6, 1>& x,
+                                            const Eigen::Vector3d& u,
+                                            const Eigen::Matrix<double, 6, 1>& lambda,
+                                            Eigen::Matrix<double, 6, 6>& hxx,
+                                            Eigen::Matrix<double, 3, 6>& hux,
+                                            Eigen::Matrix3d& huu) const {
+  Eigen::Matrix3d hrr = Eigen::Matrix3d::Zero(), hur = Eigen::Matrix3d::Zero();
+  add_needle_curvature(dt, x, u, lambda, hrr, hur, huu);
+  hxx.bottomRightCorner<3, 3>() += hrr;
+  hux.rightCols<3>() += hur;
+}
 
 void NeedleModel::linearize(const Eigen::Matrix<double, 6, 1>& x,
                             const Eigen::Vector3d& u,
@@ -292,6 +611,23 @@ void NeedleDynamics::linearize(int,
   detail::needle_step<double>(model_.dt, xs, us, next, &parts);
   x_next = next;
   needle_jacobians<double>(model_.dt, xs, us, Eigen::Vector3d(next.tail<3>()), parts, fx, fu);
+}
+
+void NeedleDynamics::add_second_order(int,
+                                      const Eigen::Ref<const Eigen::VectorXd>& x,
+                                      const Eigen::Ref<const Eigen::VectorXd>& u,
+                                      const Eigen::Ref<const Eigen::VectorXd>& weights,
+                                      Eigen::Ref<Eigen::MatrixXd> qxx,
+                                      Eigen::Ref<Eigen::MatrixXd> qux,
+                                      Eigen::Ref<Eigen::MatrixXd> quu) const {
+  const Eigen::Matrix<double, 6, 1> xs = x, lambda = weights;
+  const Eigen::Vector3d us = u;
+  Eigen::Matrix3d hrr = Eigen::Matrix3d::Zero(), hur = Eigen::Matrix3d::Zero(),
+                  huu = Eigen::Matrix3d::Zero();
+  add_needle_curvature(model_.dt, xs, us, lambda, hrr, hur, huu);
+  qxx.bottomRightCorner<3, 3>() += hrr;
+  qux.rightCols<3>() += hur;
+  quu += huu;
 }
 
 ocp::Problem NeedleTask::problem() const {

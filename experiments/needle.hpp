@@ -59,6 +59,19 @@ struct NeedleModel {
                         Eigen::Matrix<double, 6, 6>& hxx,
                         Eigen::Matrix<double, 3, 6>& hux,
                         Eigen::Matrix3d& huu) const;
+
+  /// The same sum_i lambda_i d2F_i in closed form (what NeedleDynamics::add_second_order, and
+  /// so DDP, uses): the chain rule through the quaternions of r and of the step's rotation,
+  /// p' = p + Rot(q) V(omega) l and r' = Log(q (x) q(omega)), with the first and second
+  /// derivatives of each map written out (needle.cpp); about 15 times cheaper than the
+  /// reference above. Only the rotation-vector rows and columns of hxx and hux get anything:
+  /// F is affine in p.
+  void add_second_order_analytic(const Eigen::Matrix<double, 6, 1>& x,
+                                 const Eigen::Vector3d& u,
+                                 const Eigen::Matrix<double, 6, 1>& lambda,
+                                 Eigen::Matrix<double, 6, 6>& hxx,
+                                 Eigen::Matrix<double, 3, 6>& hux,
+                                 Eigen::Matrix3d& huu) const;
 };
 
 /// The needle as ocp::Dynamics with NeedleModel::linearize()'s analytic Jacobians (an analytic
@@ -79,6 +92,15 @@ class NeedleDynamics final : public ocp::Dynamics {
                  Eigen::Ref<Eigen::VectorXd> x_next,
                  Eigen::Ref<Eigen::MatrixXd> fx,
                  Eigen::Ref<Eigen::MatrixXd> fu) const override;
+  /// NeedleModel::add_second_order_analytic: DDP (IlqrOptions::second_order_dynamics).
+  bool has_second_order() const override { return true; }
+  void add_second_order(int t,
+                        const Eigen::Ref<const Eigen::VectorXd>& x,
+                        const Eigen::Ref<const Eigen::VectorXd>& u,
+                        const Eigen::Ref<const Eigen::VectorXd>& weights,
+                        Eigen::Ref<Eigen::MatrixXd> qxx,
+                        Eigen::Ref<Eigen::MatrixXd> qux,
+                        Eigen::Ref<Eigen::MatrixXd> quu) const override;
   std::unique_ptr<ocp::Dynamics> clone() const override {
     return std::make_unique<NeedleDynamics>(*this);
   }

@@ -69,7 +69,16 @@ std::unique_ptr<IlqrWorkspace> make_ilqr_workspace(const ocp::Problem& problem,
 namespace {
 std::unique_ptr<IlqrWorkspace> make_workspace(const ocp::Problem& problem,
                                               const IlqrOptions& options) {
-  return make_ilqr_workspace(problem, options);
+  const ocp::Dynamics& dynamics = problem.dynamics();
+  if (options.second_order_dynamics && !dynamics.is_linear() && !dynamics.has_second_order()) {
+    throw std::invalid_argument(
+        "IlqrOptions::second_order_dynamics is true but the problem's dynamics provide no second "
+        "derivatives (Dynamics::has_second_order() is false)");
+  }
+  std::unique_ptr<IlqrWorkspace> workspace = make_ilqr_workspace(problem, options);
+  // Linear dynamics have no curvature to add.
+  workspace->second_order = options.second_order_dynamics && !dynamics.is_linear();
+  return workspace;
 }
 }  // namespace
 

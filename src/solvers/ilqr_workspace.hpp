@@ -83,6 +83,7 @@ class IlqrWorkspace {
 
   IlqrCounters counters;
   double mu = 0.0;
+  bool second_order = false;  // DDP: the backward pass adds the dynamics' curvature
   double setup_time_s = 0.0;
   double last_objective = std::numeric_limits<double>::quiet_NaN();
   std::unique_ptr<ActivePieceObjective> true_objective;  // for history rows
@@ -262,6 +263,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     if (x.rows() != n_ || x.cols() != T_ + 1) x.resize(n_, T_ + 1);
     if (problem_.has_control_bounds()) problem_.project_controls(u);  // start inside the box
     u_linearized_ = &u;  // the iterate (updated in place) the adjoint and box QPs refer to
+    x_linearized_ = &x;
 
     // One pass: rollout, objective and derivatives (the objective is the sum of the values
     // the derivative calls return).
@@ -548,6 +550,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
                      bool hessians = true) {
     const Clock::time_point start = Clock::now();
     u_linearized_ = &u;
+    x_linearized_ = &x;
     const Pass pass = hessians ? Pass::kDerivatives : Pass::kGradient;
     for (int t = 0; t <= T_; ++t) evaluate_step(objective, pass, d_, t, x, u);
     const double gnorm = adjoint(d_, hessians);
@@ -632,6 +635,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       Qux_.noalias() += Bt_ * VxxFx_;
       Quu_ = d_.luu[t];
       Quu_.noalias() += Bt_ * VxxFu_;
+      if (second_order) add_dynamics_curvature(t);
       if (!gains(t, mu_value, rcond)) return false;
       const VecU& k = k_[t];
       const MatUX& K = K_[t];
@@ -868,6 +872,14 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   VecU box_lo_, box_hi_, box_k_;
   MatUX box_rhs_;
   const ocp::ControlTrajectory* u_linearized_ = nullptr;  // the iterate of run() / derivatives()
+  const ocp::StateTrajectory* x_linearized_ = nullptr;    // its rollout
+
+  // DDP (IlqrOptions::second_order_dynamics): Qxx, Qux, Quu of step t get the dynamics'
+  // curvature sum_i V_x,i d2F_t,i, with Vx_ still the value gradient at t + 1.
+  void add_dynamics_curvature(int t) {
+    problem_.dynamics().add_second_order(t, xcol(*x_linearized_, t), ucol(*u_linearized_, t),
+                                         Vx_, Qxx_, Qux_, Quu_);
+  }
 };
 
 /// The workspace for the problem's sizes: fixed-size code for common (n, m), else dynamic.

@@ -216,6 +216,91 @@ TEST(NeedleModel, SecondOrderTermMatchesDifferencesOfTheJacobians) {
   EXPECT_EQ(compared, 22);
 }
 
+// The closed-form second-order term against the autodiff reference and against central
+// differences of the analytic Jacobians, at the sample points plus points on both sides of
+// every series switch (|r|^2, the step's angle^2 and |r'|'s quaternion ratio at 1e-2) and a
+// large rotation; through NeedleDynamics (the solvers' path) it must add the same.
+TEST(NeedleModel, AnalyticSecondOrderMatchesReferenceAndDifferences) {
+  const NeedleModel model;
+  const NeedleDynamics dynamics(model);
+  EXPECT_TRUE(dynamics.has_second_order());
+  auto points = sample_points();
+  Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();
+  for (double r2 : {1e-2 * (1 - 1e-7), 1e-2 * (1 + 1e-7)}) {
+    x.tail<3>() << std::sqrt(r2), 0.0, 0.0;
+    points.push_back({x, Eigen::Vector3d(0.9, 0.3, 0.5)});
+    x.tail<3>().setZero();
+    // Step angle^2 = (v k dt)^2 + (w dt)^2 = r2.
+    points.push_back({x, Eigen::Vector3d(1.0, 0.0, std::sqrt(r2) / model.dt)});
+    points.push_back({x, Eigen::Vector3d(0.7, std::sqrt(r2) / model.dt, 0.0)});
+  }
+  // |r'| with tan(|r'|/2)^2 = 1e-2 on both sides (the Log's series switch).
+  for (double f : {1.0 - 1e-7, 1.0 + 1e-7}) {
+    x.tail<3>() << 2.0 * std::atan(0.1 * f), 0.0, 0.0;
+    points.push_back({x, Eigen::Vector3d(0.5, 0.0, 0.0)});
+  }
+  x.tail<3>() << 2.0, -2.0, 1.5;
+  points.push_back({x, Eigen::Vector3d(1.5, 10.0, -3.0)});
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int compared = 0;
+  for (const auto& [xp, up] : points) {
+    Eigen::Matrix<double, 6, 1> lambda;
+    for (int i = 0; i < 6; ++i) lambda(i) = 20.0 * unit(rng);
+    Eigen::Matrix<double, 6, 6> hxx = Eigen::Matrix<double, 6, 6>::Identity(), hxx_ref = hxx;
+    Eigen::Matrix<double, 3, 6> hux = Eigen::Matrix<double, 3, 6>::Constant(2.0), hux_ref = hux;
+    Eigen::Matrix3d huu = Eigen::Matrix3d::Constant(-1.0), huu_ref = huu;
+    model.add_second_order_analytic(xp, up, lambda, hxx, hux, huu);
+    model.add_second_order(xp, up, lambda, hxx_ref, hux_ref, huu_ref);
+    const double scale = std::max({1.0, hxx_ref.lpNorm<Eigen::Infinity>(),
+                                   hux_ref.lpNorm<Eigen::Infinity>(),
+                                   huu_ref.lpNorm<Eigen::Infinity>()});
+    const std::string where = "x = " + ::testing::PrintToString(xp.transpose().eval()) +
+                              ", u = " + ::testing::PrintToString(up.transpose().eval());
+    EXPECT_LT((hxx - hxx_ref).lpNorm<Eigen::Infinity>(), 1e-10 * scale)
+        << where << "\n" << hxx << "\n" << hxx_ref;
+    EXPECT_LT((hux - hux_ref).lpNorm<Eigen::Infinity>(), 1e-10 * scale)
+        << where << "\n" << hux << "\n" << hux_ref;
+    EXPECT_LT((huu - huu_ref).lpNorm<Eigen::Infinity>(), 1e-10 * scale)
+        << where << "\n" << huu << "\n" << huu_ref;
+    // Exactly symmetric where the blocks are square.
+    EXPECT_EQ((hxx - hxx.transpose()).lpNorm<Eigen::Infinity>(), 0.0);
+    EXPECT_EQ((huu - huu.transpose()).lpNorm<Eigen::Infinity>(), 0.0);
+
+    // Central differences of J(z)' lambda, J = [fx fu] the analytic Jacobians.
+    hxx -= Eigen::Matrix<double, 6, 6>::Identity();
+    hux -= Eigen::Matrix<double, 3, 6>::Constant(2.0);
+    huu -= Eigen::Matrix3d::Constant(-1.0);
+    Eigen::Matrix<double, 9, 9> H;
+    H << hxx, hux.transpose(), hux, huu;
+    const auto gradient = [&](const Eigen::VectorXd& z) {
+      Eigen::Matrix<double, 6, 1> next;
+      Eigen::Matrix<double, 6, 6> fx;
+      Eigen::Matrix<double, 6, 3> fu;
+      model.linearize(z.head<6>(), z.tail<3>(), next, fx, fu);
+      Eigen::VectorXd g(9);
+      g << fx.transpose() * lambda, fu.transpose() * lambda;
+      return g;
+    };
+    Eigen::VectorXd z(9);
+    z << xp, up;
+    testing::DerivativeCheckOptions options;
+    options.tolerance = 1e-6;
+    auto check = testing::check_hessian_from_gradient(gradient, H, z, "lambda'F", options);
+    EXPECT_TRUE(check.ok) << where << "\n" << check.log;
+
+    // Through the Dynamics interface, into runtime-size blocks (added to what is there).
+    Eigen::MatrixXd qxx = Eigen::MatrixXd::Ones(6, 6), qux = Eigen::MatrixXd::Ones(3, 6),
+                    quu = Eigen::MatrixXd::Ones(3, 3);
+    dynamics.add_second_order(0, xp, up, lambda, qxx, qux, quu);
+    EXPECT_LT((qxx - Eigen::MatrixXd::Ones(6, 6) - hxx).lpNorm<Eigen::Infinity>(), 1e-14 * scale);
+    EXPECT_LT((qux - Eigen::MatrixXd::Ones(3, 6) - hux).lpNorm<Eigen::Infinity>(), 1e-14 * scale);
+    EXPECT_LT((quu - Eigen::MatrixXd::Ones(3, 3) - huu).lpNorm<Eigen::Infinity>(), 1e-14 * scale);
+    ++compared;
+  }
+  EXPECT_EQ(compared, 22 + 6 + 2 + 1);
+}
+
 TEST(NeedleModel, TaskUsesAnalyticJacobiansUnlessAskedForAutodiff) {
   NeedleTask task;
   Eigen::VectorXd x(6);

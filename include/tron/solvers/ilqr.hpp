@@ -51,6 +51,18 @@ struct IlqrOptions {
   /// Trial step sizes per line search (1, backtrack, backtrack^2, ...) before the step is
   /// rejected. >= 1.
   int max_line_search_steps = 30;
+  /// Differential dynamic programming: the backward pass adds the dynamics' curvature
+  /// sum_i V_x,i(t+1) d2F_t,i/d(x, u)^2 (Dynamics::add_second_order, V_x the value gradient at
+  /// t + 1) to Qxx, Qux and Quu, which Gauss-Newton iLQR (false, the default) drops. It pays
+  /// where that curvature is large, e.g. nonlinear dynamics under a large terminal residual
+  /// (the costates are then large), where Gauss-Newton converges only linearly; near a
+  /// solution DDP converges quadratically. Each backward pass then also evaluates the second
+  /// derivatives. Quu may be indefinite: the Levenberg-Marquardt rule above raises mu until
+  /// Quu + mu I is positive definite, and the line search still accepts only steps that
+  /// decrease the objective. The solver's constructor throws std::invalid_argument when the
+  /// problem's dynamics provide no second derivatives (Dynamics::has_second_order() false);
+  /// linear dynamics have none to add and are solved as with false.
+  bool second_order_dynamics = false;
   /// Iteration log of solve() (null = silent); not owned. minimize() never logs.
   std::ostream* log = nullptr;
   /// 1: one row per iteration. (>= 0; 0 silences the log.)

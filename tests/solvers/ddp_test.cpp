@@ -1,0 +1,282 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// DDP (IlqrOptions::second_order_dynamics): on a unicycle whose second derivatives are written
+// out here (checked against central differences of its Jacobians), DDP and Gauss-Newton iLQR
+// reach the same stationary point (gradient checked by central differences of the rolled-out
+// objective), DDP in fewer iterations and with quadratic convergence at the end; the option
+// off is Gauss-Newton bit for bit; no accepted step increases the objective; dynamics without
+// second derivatives are refused; TRON passes the option to its inner iLQR.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+
+#include "solvers/test_models.hpp"
+#include "tron/ocp/max_terms.hpp"
+#include "tron/solvers/ilqr.hpp"
+#include "tron/solvers/tron_ilqr.hpp"
+#include "tron/testing/derivative_check.hpp"
+
+namespace tron::solvers {
+namespace {
+
+/// Unicycle (px, py, heading) with controls (speed, turn rate), explicit Euler, plus `pad`
+/// decoupled states z' = 0.9 z (so that the runtime-size solver code runs too), with its
+/// second derivatives: d2px'/dh2 = -dt v cos h, d2px'/dh dv = -dt sin h,
+/// d2py'/dh2 = -dt v sin h, d2py'/dh dv = dt cos h, everything else 0.
+class CurvedUnicycle final : public ocp::Dynamics {
+ public:
+  CurvedUnicycle(double dt, int pad, bool second_order = true)
+      : dt_(dt), pad_(pad), second_order_(second_order) {}
+  int state_dim() const override { return 3 + pad_; }
+  int control_dim() const override { return 2; }
+  void step(int, const Eigen::Ref<const Eigen::VectorXd>& x,
+            const Eigen::Ref<const Eigen::VectorXd>& u,
+            Eigen::Ref<Eigen::VectorXd> x_next) const override {
+    x_next[0] = x[0] + dt_ * u[0] * std::cos(x[2]);
+    x_next[1] = x[1] + dt_ * u[0] * std::sin(x[2]);
+    x_next[2] = x[2] + dt_ * u[1];
+    for (int i = 3; i < 3 + pad_; ++i) x_next[i] = 0.9 * x[i];
+  }
+  void linearize(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                 const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> x_next,
+                 Eigen::Ref<Eigen::MatrixXd> fx, Eigen::Ref<Eigen::MatrixXd> fu) const override {
+    step(t, x, u, x_next);
+    fx.setIdentity();
+    for (int i = 3; i < 3 + pad_; ++i) fx(i, i) = 0.9;
+    fx(0, 2) = -dt_ * u[0] * std::sin(x[2]);
+    fx(1, 2) = dt_ * u[0] * std::cos(x[2]);
+    fu.setZero();
+    fu(0, 0) = dt_ * std::cos(x[2]);
+    fu(1, 0) = dt_ * std::sin(x[2]);
+    fu(2, 1) = dt_;
+  }
+  bool has_second_order() const override { return second_order_; }
+  void add_second_order(int, const Eigen::Ref<const Eigen::VectorXd>& x,
+                        const Eigen::Ref<const Eigen::VectorXd>& u,
+                        const Eigen::Ref<const Eigen::VectorXd>& w, Eigen::Ref<Eigen::MatrixXd> qxx,
+                        Eigen::Ref<Eigen::MatrixXd> qux, Eigen::Ref<Eigen::MatrixXd>) const override {
+    const double c = std::cos(x[2]), s = std::sin(x[2]);
+    qxx(2, 2) += -dt_ * u[0] * (w[0] * c + w[1] * s);
+    qux(0, 2) += dt_ * (-w[0] * s + w[1] * c);
+  }
+  std::unique_ptr<ocp::Dynamics> clone() const override {
+    return std::make_unique<CurvedUnicycle>(*this);
+  }
+
+ private:
+  double dt_;
+  int pad_;
+  bool second_order_;
+};
+
+constexpr int kT = 40;
+constexpr double kDt = 0.1;
+
+// Quadratic control cost to (1, 0), a heavy terminal cost to a goal behind and beside the
+// start (a large residual: large costates, so the dropped curvature matters).
+ocp::Problem unicycle_problem(int pad, bool second_order, double terminal_weight = 200.0,
+                              double turn_l1 = 0.0) {
+  const int n = 3 + pad, m = 2;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n + m, n + m);
+  H.bottomRightCorner(m, m) = Eigen::Matrix2d::Identity();
+  Eigen::VectorXd h = Eigen::VectorXd::Zero(n + m);
+  h(n) = -1.0;  // 1/2 (v - 1)^2 + 1/2 w^2 up to a constant
+  Eigen::MatrixXd HT = Eigen::MatrixXd::Zero(n, n);
+  HT.topLeftCorner(3, 3) = terminal_weight * Eigen::Matrix3d::Identity();
+  Eigen::VectorXd goal = Eigen::VectorXd::Zero(n);
+  goal.head(3) << -1.0, 2.0, 2.5;
+  ocp::Cost stage, terminal;
+  stage.set_smooth(std::make_unique<test::TestQuadratic>(H, h, 0.5));
+  if (turn_l1 > 0.0) stage.add_max_term(ocp::abs_control(1, turn_l1));
+  terminal.set_smooth(
+      std::make_unique<test::TestQuadratic>(HT, -HT * goal, 0.5 * goal.dot(HT * goal)));
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n);
+  for (int i = 3; i < n; ++i) x0(i) = 1.0;
+  return ocp::Problem(kT, x0, std::make_unique<CurvedUnicycle>(kDt, pad, second_order),
+                      std::move(stage), std::move(terminal));
+}
+
+ocp::ControlTrajectory start_controls() {
+  ocp::ControlTrajectory u(2, kT);
+  u.row(0).setConstant(0.5);
+  u.row(1).setConstant(0.2);
+  return u;
+}
+
+IlqrOptions options(bool ddp) {
+  IlqrOptions o;
+  o.second_order_dynamics = ddp;
+  o.gradient_tolerance = 1e-10;
+  o.max_iterations = 500;
+  return o;
+}
+
+// Inf-norm of the central-difference gradient of the rolled-out objective at u.
+double numeric_gradient_norm(const ocp::Problem& problem, const ocp::ControlTrajectory& u) {
+  const int m = problem.control_dim(), T = problem.horizon();
+  auto J = [&](const Eigen::VectorXd& v) {
+    return problem.objective(Eigen::Map<const Eigen::MatrixXd>(v.data(), m, T).eval());
+  };
+  const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(u.data(), m * T);
+  return testing::numeric_gradient(J, v).cwiseAbs().maxCoeff();
+}
+
+TEST(DdpModel, SecondOrderTermMatchesDifferencesOfTheJacobians) {
+  const CurvedUnicycle model(kDt, 2);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-2.0, 2.0);
+  for (int trial = 0; trial < 10; ++trial) {
+    Eigen::VectorXd x(5), u(2), w(5);
+    for (int i = 0; i < 5; ++i) x(i) = unit(rng), w(i) = 10.0 * unit(rng);
+    u << unit(rng), unit(rng);
+    Eigen::MatrixXd qxx = Eigen::MatrixXd::Zero(5, 5), qux = Eigen::MatrixXd::Zero(2, 5),
+                    quu = Eigen::MatrixXd::Zero(2, 2);
+    model.add_second_order(0, x, u, w, qxx, qux, quu);
+    Eigen::Matrix<double, 7, 7> H;
+    H << qxx, qux.transpose(), qux, quu;
+    const auto gradient = [&](const Eigen::VectorXd& z) {
+      Eigen::VectorXd next(5), g(7);
+      Eigen::MatrixXd fx(5, 5), fu(5, 2);
+      model.linearize(0, z.head(5), z.tail(2), next, fx, fu);
+      g.head(5).noalias() = fx.transpose() * w;
+      g.tail(2).noalias() = fu.transpose() * w;
+      return g;
+    };
+    Eigen::Matrix<double, 7, 1> z;
+    z << x, u;
+    const auto check = testing::check_hessian_from_gradient(gradient, H, z, "w'F");
+    EXPECT_TRUE(check.ok) << check.log;
+  }
+}
+
+// Fixed-size (n 3, m 2) and runtime-size (n 5) solver code.
+class DdpVersusGaussNewton : public ::testing::TestWithParam<int> {};
+
+TEST_P(DdpVersusGaussNewton, SameStationaryPointInFewerIterations) {
+  const ocp::Problem problem = unicycle_problem(GetParam(), true);
+  Ilqr gauss_newton(problem, options(false));
+  Ilqr ddp(problem, options(true));
+  const TrajectoryResult gn = gauss_newton.solve(start_controls());
+  const TrajectoryResult dd = ddp.solve(start_controls());
+  ASSERT_EQ(gn.status, core::Status::kConverged) << gn.message;
+  ASSERT_EQ(dd.status, core::Status::kConverged) << dd.message;
+  // Both stationary by independent differences; the same point (a local minimum both reach
+  // from this start), the same objective.
+  EXPECT_LT(numeric_gradient_norm(problem, gn.u), 1e-6);
+  EXPECT_LT(numeric_gradient_norm(problem, dd.u), 1e-6);
+  EXPECT_LT(dd.stationarity, 1e-8);
+  EXPECT_NEAR(dd.objective, gn.objective, 1e-9 * std::abs(gn.objective));
+  EXPECT_LT((dd.u - gn.u).lpNorm<Eigen::Infinity>(), 1e-5);
+  EXPECT_EQ(dd.objective, problem.objective(dd.u));
+  // Gauss-Newton converges linearly here, DDP superlinearly: each of DDP's last three steps
+  // divides the gradient by at least 100, none of Gauss-Newton's by 10.
+  EXPECT_LT(dd.iterations, gn.iterations);
+  ASSERT_GE(dd.history.size(), 4u);
+  ASSERT_GE(gn.history.size(), 4u);
+  for (std::size_t k = dd.history.size() - 3; k < dd.history.size(); ++k) {
+    EXPECT_LT(dd.history[k].stationarity, 1e-2 * dd.history[k - 1].stationarity) << k;
+  }
+  for (std::size_t k = gn.history.size() - 3; k < gn.history.size(); ++k) {
+    EXPECT_GT(gn.history[k].stationarity, 0.1 * gn.history[k - 1].stationarity) << k;
+  }
+
+  // Near the solution with no regularisation DDP is Newton's method: quadratic convergence,
+  // g_{k+1} <= C g_k^2, from Gauss-Newton's eighth iterate.
+  IlqrOptions near = options(false);
+  near.max_iterations = 8;
+  const TrajectoryResult start = Ilqr(problem, near).solve(start_controls());
+  ASSERT_LT(start.stationarity, 1e-2);
+  const TrajectoryResult newton = Ilqr(problem, options(true)).solve(start.u);
+  ASSERT_EQ(newton.status, core::Status::kConverged) << newton.message;
+  int quadratic_steps = 0;
+  for (std::size_t k = 1; k < newton.history.size(); ++k) {
+    const double g0 = newton.history[k - 1].stationarity, g1 = newton.history[k].stationarity;
+    if (g0 < 1e-9) continue;  // the next one is at rounding level
+    EXPECT_LE(g1, 10.0 * g0 * g0) << "iteration " << k << ": " << g0 << " -> " << g1;
+    ++quadratic_steps;
+  }
+  EXPECT_GE(quadratic_steps, 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Sizes, DdpVersusGaussNewton, ::testing::Values(0, 2));
+
+// From a start where the costates are large and the curvature indefinite, every accepted DDP
+// step still decreases the objective (the line search rejects the others; Levenberg-Marquardt
+// takes care of indefinite Quu) and the solve ends stationary.
+TEST(Ddp, AcceptedStepsDecreaseTheObjectiveFromAFarStart) {
+  const ocp::Problem problem = unicycle_problem(0, true, 2000.0);
+  Ilqr ddp(problem, options(true));
+  ocp::ControlTrajectory u0(2, kT);
+  u0.row(0).setConstant(-1.0);  // driving away from the goal, turning the wrong way
+  u0.row(1).setConstant(-1.5);
+  const TrajectoryResult r = ddp.solve(u0);
+  ASSERT_EQ(r.status, core::Status::kConverged) << r.message;
+  ASSERT_GE(r.history.size(), 3u);
+  for (std::size_t k = 1; k < r.history.size(); ++k) {
+    EXPECT_LT(r.history[k].objective, r.history[k - 1].objective) << "iteration " << k;
+  }
+  EXPECT_LT(numeric_gradient_norm(problem, r.u), 1e-5);
+}
+
+// With the option off, dynamics that have second derivatives are solved exactly as dynamics
+// that do not: Gauss-Newton, bit for bit.
+TEST(Ddp, OptionOffIsGaussNewtonBitForBit) {
+  const ocp::Problem with = unicycle_problem(0, true);
+  const ocp::Problem without = unicycle_problem(0, false);
+  const TrajectoryResult a = Ilqr(with, options(false)).solve(start_controls());
+  const TrajectoryResult b = Ilqr(without, options(false)).solve(start_controls());
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.objective, b.objective);
+  EXPECT_EQ((a.u - b.u).lpNorm<Eigen::Infinity>(), 0.0);
+}
+
+TEST(Ddp, DynamicsWithoutSecondDerivativesAreRefused) {
+  const ocp::Problem problem = unicycle_problem(0, false);
+  try {
+    Ilqr ilqr(problem, options(true));
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("second_order_dynamics"), std::string::npos) << e.what();
+  }
+  TronIlqrOptions tron;
+  tron.inner.second_order_dynamics = true;
+  EXPECT_THROW(TronIlqr(problem, tron), std::invalid_argument);
+}
+
+// Linear dynamics have no curvature: with the option on, the LQ problem is still solved in
+// one step, as with it off.
+TEST(Ddp, LinearDynamicsAreSolvedAsWithoutIt) {
+  std::mt19937 rng(5);
+  test::ConvexData d = test::random_convex(rng, 10, 3, 2, 1.0);
+  d.stage_terms.clear();
+  d.terminal_terms.clear();
+  const ocp::Problem problem = test::make_problem(d);
+  const ocp::ControlTrajectory u0 = ocp::ControlTrajectory::Zero(2, 10);
+  const TrajectoryResult on = Ilqr(problem, options(true)).solve(u0);
+  const TrajectoryResult off = Ilqr(problem, options(false)).solve(u0);
+  EXPECT_EQ((on.u - off.u).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_EQ(on.iterations, off.iterations);
+}
+
+// TRON's inner iLQR runs DDP when TronIlqrOptions::inner asks for it: an L1 term on the turn
+// rate, both reach the same answer, DDP in fewer inner iterations.
+TEST(Ddp, TronPassesTheOptionToItsInnerSolver) {
+  const ocp::Problem problem = unicycle_problem(0, true, 200.0, 0.5);
+  TronIlqrOptions o;
+  o.stationarity_tolerance = 1e-8;
+  o.max_iterations = 100;
+  const TrajectoryResult gn = TronIlqr(problem, o).solve(start_controls());
+  o.inner.second_order_dynamics = true;
+  const TrajectoryResult dd = TronIlqr(problem, o).solve(start_controls());
+  ASSERT_EQ(gn.status, core::Status::kConverged) << gn.message;
+  ASSERT_EQ(dd.status, core::Status::kConverged) << dd.message;
+  EXPECT_NEAR(dd.objective, gn.objective, 1e-6 * std::abs(gn.objective));
+  EXPECT_LT(dd.inner_iterations, gn.inner_iterations);
+}
+
+}  // namespace
+}  // namespace tron::solvers
