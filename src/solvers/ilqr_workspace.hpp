@@ -23,6 +23,7 @@
 #include "tron/solvers/box_qp.hpp"
 #include "tron/solvers/ilqr.hpp"
 #include "tron/solvers/stage_objective.hpp"
+#include "small_products.hpp"
 
 namespace tron::solvers {
 
@@ -150,6 +151,11 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   using MatXU = Eigen::Matrix<double, Nx, Nu>;
   using MatUX = Eigen::Matrix<double, Nu, Nx>;
   using MatUU = Eigen::Matrix<double, Nu, Nu>;
+  // Fixed sizes with n even and m <= 4: the passes use the packet kernels of
+  // small_products.hpp (which vectorise columns of even length), the symmetry of Qxx, Quu and
+  // Vxx (lower triangles) and the unrolled inverse of Quu. Other sizes run the general code.
+  static constexpr bool kFast =
+      Nx != Eigen::Dynamic && Nu != Eigen::Dynamic && Nx % 2 == 0 && Nu <= 4;
 
   // Dynamics and objective derivatives along a trajectory, t = 0..T (fx, fu, lu, lux, luu:
   // t < T).
@@ -224,6 +230,11 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         Bt_(m_, n_),
         Qxu_(n_, m_),
         Kt_(n_, m_),
+        W_(n_, m_),
+        probe_u_(m_),
+        probe_xx_(n_, n_),
+        probe_ux_(m_, n_),
+        probe_uu_(m_, m_),
         linear_(problem.dynamics().is_linear()),
         box_qp_(m_),
         box_lo_(m_),
@@ -269,7 +280,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     double J = rollout_derivatives(objective, u, x, &gnorm);
     last_objective = J;
     out.objective = J;
-    if (!std::isfinite(J) || !x.allFinite()) {
+    if (!std::isfinite(J) || !all_finite(x)) {
       out.status = core::Status::kNumericalError;
       std::snprintf(out.reason, sizeof(out.reason),
                     "the rollout of the initial controls is not finite");
@@ -367,7 +378,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
                                 !trial_has_derivatives ? Pass::kValue
                                 : hessians_next        ? Pass::kDerivatives
                                                        : Pass::kGradient);
-        if (!std::isfinite(J_trial) || !x_trial_.allFinite()) continue;
+        if (!std::isfinite(J_trial) || !all_finite(x_trial_)) continue;
         any_finite = true;
         if (polish) {
           accepted = J_trial <= J + noise;
@@ -490,9 +501,22 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     return {u.col(t).data(), m_};
   }
 
+  // Whether every entry of the trajectory is finite (one vectorised sum: x * 0 is 0 for finite
+  // x and NaN otherwise; Eigen's allFinite() tests entry by entry).
+  static bool all_finite(const Eigen::MatrixXd& M) { return (M.array() * 0.0).sum() == 0.0; }
+
   // x_out(:, t+1) = F_t(x(:, t), u(:, t)); fixed-size products for linear dynamics.
   void step(const ocp::Dynamics& dynamics, int t, const Eigen::MatrixXd& x, const Eigen::MatrixXd& u,
             Eigen::MatrixXd& x_out) {
+    if constexpr (kFast) {
+      if (linear_) {
+        x_next_fixed_ = c_;
+        detail::product(A_, xcol(x, t), x_next_fixed_);
+        detail::product(B_, ucol(u, t), x_next_fixed_);
+        xcol(x_out, t + 1) = x_next_fixed_;
+        return;
+      }
+    }
     if (linear_) {
       x_next_fixed_.noalias() = A_ * xcol(x, t);
       x_next_fixed_.noalias() += B_ * ucol(u, t);
@@ -579,6 +603,47 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   // p_t = lx_t + fx_t' p_{t+1}; returns max_t |grad_t|_inf, NaN when a gradient (or, with
   // `hessians`, a second derivative) is not finite.
   double adjoint(const Derivatives& d, bool hessians) {
+    if constexpr (kFast) {
+      return adjoint_fixed(d, hessians);
+    } else {
+      return adjoint_general(d, hessians);
+    }
+  }
+
+  // adjoint() for fixed sizes: the products through the kernels, and the finiteness of
+  // everything read in one test at the end (x * 0 is 0 for every finite x and NaN otherwise,
+  // so the sums of those products are 0 exactly when every entry is finite).
+  double adjoint_fixed(const Derivatives& d, bool hessians) {
+    double gnorm = 0.0;
+    p_ = d.lx[T_];
+    probe_u_.setZero();
+    if (hessians) {
+      probe_xx_ = d.lxx[T_] * 0.0;
+      probe_ux_.setZero();
+      probe_uu_.setZero();
+    }
+    const bool bounds = problem_.has_control_bounds();
+    for (int t = T_ - 1; t >= 0; --t) {
+      grad_u_ = d.lu[t];
+      detail::transposed_product(d.fu[t], p_, grad_u_);
+      probe_u_ += grad_u_ * 0.0;
+      if (hessians) {
+        probe_xx_ += d.lxx[t] * 0.0;
+        probe_ux_ += d.lux[t] * 0.0;
+        probe_uu_ += d.luu[t] * 0.0;
+      }
+      gnorm = std::max(gnorm, bounds ? projected_norm(u_linearized_->col(t))
+                                     : grad_u_.cwiseAbs().maxCoeff());
+      p_next_ = d.lx[t];
+      detail::transposed_product(d.fx[t], p_, p_next_);
+      p_.swap(p_next_);
+    }
+    double probe = probe_u_.sum();
+    if (hessians) probe += probe_xx_.sum() + probe_ux_.sum() + probe_uu_.sum();
+    return probe == 0.0 ? gnorm : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  double adjoint_general(const Derivatives& d, bool hessians) {
     double gnorm = 0.0;
     p_ = d.lx[T_];
     bool finite = !hessians || d.lxx[T_].allFinite();
@@ -606,9 +671,107 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   }
 
   // Riccati-like backward pass with Quu + mu I; false when that is not positive definite.
-  // Every product has a column-major left factor (transposes are copied first), so that the
-  // fixed-size products vectorise.
   bool backward(double mu_value, double rcond = 0.0) {
+    if constexpr (kFast) {
+      return backward_fixed(mu_value, rcond);
+    } else {
+      return backward_general(mu_value, rcond);
+    }
+  }
+
+  // The backward pass for fixed sizes. Per step: Vxx A and Vxx B once each, then
+  // Qxx = lxx + A'(Vxx A) on its lower triangle, Qxu = Qux' = lux' + A'(Vxx B) (column-major,
+  // so that it vectorises), Quu = luu + B'(Vxx B) on its lower triangle; the gains from the
+  // inverse of Quu + mu I, and the value update on the lower triangle of Vxx, mirrored.
+  bool backward_fixed(double mu_value, double rcond) {
+    using detail::Combine;
+    using detail::Part;
+    using detail::Side;
+    Vx_ = d_.lx[T_];
+    Vxx_ = d_.lxx[T_];
+    detail::mirror_lower(Vxx_);
+    dV1_ = 0.0;
+    dV2_ = 0.0;
+    for (int t = T_ - 1; t >= 0; --t) {
+      const MatXX& A = d_.fx[t];
+      const MatXU& B = d_.fu[t];
+      if (!linear_) At_ = A.transpose();
+      // Vxx_ (full, symmetric) and Vx_ are the value function's derivatives at t + 1.
+      detail::product<Part::kFull, Combine::kAssign>(Vxx_, A, VxxFx_);
+      detail::product<Part::kFull, Combine::kAssign>(Vxx_, B, VxxFu_);
+      Qx_ = d_.lx[t];
+      detail::transposed_product(A, Vx_, Qx_);
+      Qu_ = d_.lu[t];
+      detail::transposed_product(B, Vx_, Qu_);
+      Qxx_ = d_.lxx[t];
+      detail::product<Part::kLower>(At_, VxxFx_, Qxx_);
+      Qxu_ = d_.lux[t].transpose();
+      detail::product(At_, VxxFu_, Qxu_);
+      Quu_ = d_.luu[t];
+      detail::transposed_product<Part::kLower>(B, VxxFu_, Quu_);
+      // Here Qxx_ (lower triangle), Qxu_ = Qux' and Quu_ (lower triangle) are complete: terms
+      // of the Q-function that do not come from lx, lxx, ..., A and B are added at this point.
+      detail::mirror_lower(Quu_);
+      if (!gains_fixed(t, mu_value, rcond)) return false;
+      const VecU& k = k_[t];
+      const MatUX& K = K_[t];
+      Quu_k_.noalias() = Quu_ * k;
+      dV1_ += k.dot(Qu_);
+      dV2_ += 0.5 * k.dot(Quu_k_);
+      Vx_ = Qx_;
+      Vxx_ = Qxx_;
+      if (gains_minimise_) {
+        // K = -Quu^-1 Qux, k = -Quu^-1 Qu: Vx = Qx + Qux'k, Vxx = Qxx + Qux'K.
+        detail::product(Qxu_, k, Vx_);
+        detail::product<Part::kLower>(Qxu_, K, Vxx_);
+      } else {
+        // Vx += K'(Quu k + Qu) + Qux'k, Vxx += (K'Quu + Qux')K + K'Qux.
+        Quu_k_ += Qu_;
+        detail::product(Kt_, Quu_k_, Vx_);
+        detail::product(Qxu_, k, Vx_);
+        W_ = Qxu_;
+        detail::product(Kt_, Quu_, W_);
+        detail::product<Part::kLower>(W_, K, Vxx_);
+        detail::product<Part::kLower, Combine::kAdd, Side::kTransposed>(Kt_, Qxu_, Vxx_);
+      }
+      detail::mirror_lower(Vxx_);
+      if (!std::isfinite(dV1_)) return false;
+    }
+    return true;
+  }
+
+  // gains() for the fixed sizes (Qxu_ instead of Qux_; Kt_ = K_[t]' is set too).
+  bool gains_fixed(int t, double mu_value, double rcond) {
+    Quu_reg_ = Quu_;
+    Quu_reg_.diagonal().array() += mu_value;
+    if (problem_.has_control_bounds()) box_k_.setZero();  // as in gains()
+    VecU& k = k_[t];
+    MatUX& K = K_[t];
+    double pivot_min = 0.0, pivot_max = 0.0;
+    if (!small_spd_inverse<Nu>(Quu_reg_, Quu_inv_, &pivot_min, &pivot_max)) return false;
+    if (rcond > 0.0) {
+      const double ratio = pivot_min / pivot_max;
+      if (!(ratio * ratio > rcond)) return false;
+    }
+    Quu_inv_ = -Quu_inv_;
+    k.noalias() = Quu_inv_ * Qu_;
+    // K' = -Qux'(Quu + mu I)^-1 (the inverse is symmetric).
+    detail::product<detail::Part::kFull, detail::Combine::kAssign>(Qxu_, Quu_inv_, Kt_);
+    K = Kt_.transpose();
+    if (problem_.has_control_bounds() && !inside_box(t)) {
+      gains_minimise_ = false;
+      Qux_ = Qxu_.transpose();
+      if (!box_gains(t)) return false;
+      Kt_ = K.transpose();
+      return true;
+    }
+    gains_minimise_ = mu_value == 0.0;
+    return true;
+  }
+
+  // The backward pass for dynamic sizes. Every product has a column-major left factor
+  // (transposes are copied first).
+  bool backward_general(double mu_value, double rcond) {
     Vx_ = d_.lx[T_];
     Vxx_ = d_.lxx[T_];
     dV1_ = 0.0;
@@ -859,6 +1022,11 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   MatXX At_;        // A' (constant for linear dynamics, else of the step in the backward pass)
   MatUX Bt_;        // B'
   MatXU Qxu_, Kt_;  // Qux', K'
+  MatXU W_;         // K'Quu + Qux' (the backward pass's general value update)
+  VecU probe_u_;    // finiteness probes of adjoint_fixed()
+  MatXX probe_xx_;
+  MatUX probe_ux_;
+  MatUU probe_uu_;
   double dV1_ = 0.0, dV2_ = 0.0;
   bool gains_minimise_ = false;
   bool speculate_ = true;  // the last line search took the full step

@@ -1,0 +1,185 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// Products of small fixed-size column-major matrices for the iLQR passes (private): C += L R
+// and C += L'R, optionally only on and below the diagonal of a square C (the Riccati recursion's
+// Qxx and Vxx are symmetric, so half of A'Vxx A and Qux'K suffices). With SSE2 and an even row
+// count the columns are processed as packets of two doubles, each entry of R broadcast once per
+// column (Eigen's coefficient-based products broadcast it once per packet and handle
+// half-triangles poorly); every other case runs the same arithmetic through Eigen.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <utility>
+
+#include "tron/core/assert.hpp"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#define TRON_SMALL_PRODUCTS_SSE2 1
+#else
+#define TRON_SMALL_PRODUCTS_SSE2 0
+#endif
+
+namespace tron::solvers::detail {
+
+/// Which entries of the square C a product updates: all, or those with row >= column rounded
+/// down to even (so the entries on and below the diagonal, plus for an odd column j the one at
+/// (j - 1, j), which then receives its exact value too).
+enum class Part { kFull, kLower };
+
+/// How a product combines with C: C = product or C += product.
+enum class Combine { kAssign, kAdd };
+
+/// How the right factor is read: as stored, or transposed (R'(k, j) = R(j, k)).
+enum class Side { kPlain, kTransposed };
+
+template <class M>
+inline bool packet_aligned(const M& m) {
+  return (reinterpret_cast<std::uintptr_t>(m.data()) % 16) == 0;
+}
+
+#if TRON_SMALL_PRODUCTS_SSE2
+namespace sse2 {
+
+// Column J of C (N rows, packets from row J0) combined with L(:, :) R(:, J).
+template <int N, int K, int J, Part P, Combine C, Side S, int KR>
+inline void product_column(const double* l, const double* r, double* c) {
+  constexpr int p0 = P == Part::kLower ? J / 2 : 0;
+  constexpr int np = N / 2;
+  __m128d acc[np];
+#pragma GCC unroll 8
+  for (int p = p0; p < np; ++p) {
+    acc[p] = C == Combine::kAdd ? _mm_load_pd(c + N * J + 2 * p) : _mm_setzero_pd();
+  }
+#pragma GCC unroll 8
+  for (int k = 0; k < K; ++k) {
+    // R(k, J): stored K x M (plain) or M x K (transposed, KR = M).
+    const double rk = S == Side::kPlain ? r[k + K * J] : r[J + KR * k];
+    const __m128d s = _mm_set1_pd(rk);
+#pragma GCC unroll 8
+    for (int p = p0; p < np; ++p) {
+      acc[p] = _mm_add_pd(acc[p], _mm_mul_pd(_mm_load_pd(l + N * k + 2 * p), s));
+    }
+  }
+#pragma GCC unroll 8
+  for (int p = p0; p < np; ++p) _mm_store_pd(c + N * J + 2 * p, acc[p]);
+}
+
+template <int N, int K, Part P, Combine C, Side S, int KR, int... J>
+inline void product_columns(const double* l,
+                            const double* r,
+                            double* c,
+                            std::integer_sequence<int, J...>) {
+  (product_column<N, K, J, P, C, S, KR>(l, r, c), ...);
+}
+
+// Entry (I, J) of C combined with L(:, I)' R(:, J) (columns of N rows).
+template <int N, int KC, int I, int J, Combine C>
+inline void dot_entry(const double* l, const double* r, double* c) {
+  __m128d acc = _mm_mul_pd(_mm_load_pd(l + N * I), _mm_load_pd(r + N * J));
+#pragma GCC unroll 8
+  for (int p = 1; p < N / 2; ++p) {
+    acc = _mm_add_pd(acc, _mm_mul_pd(_mm_load_pd(l + N * I + 2 * p), _mm_load_pd(r + N * J + 2 * p)));
+  }
+  const double v = _mm_cvtsd_f64(_mm_add_sd(acc, _mm_unpackhi_pd(acc, acc)));
+  if (C == Combine::kAdd) {
+    c[I + KC * J] += v;
+  } else {
+    c[I + KC * J] = v;
+  }
+}
+
+template <int N, int KC, int M, Part P, Combine C, int... E>
+inline void dot_entries(const double* l, const double* r, double* c, std::integer_sequence<int, E...>) {
+  // Entry E = I + KC * J; in the lower part only I >= J.
+  ((P == Part::kFull || E % KC >= E / KC ? dot_entry<N, KC, E % KC, E / KC, C>(l, r, c) : void()),
+   ...);
+}
+
+}  // namespace sse2
+#endif
+
+/// C (N x M) = or += L (N x K) times R (K x M), or times R' with R (M x K) when S is
+/// kTransposed; with Part::kLower (N == M) only the entries described at Part are written.
+/// Every argument is a fixed-size column-major Eigen matrix (or column vector); C must not
+/// alias L or R.
+template <Part P = Part::kFull, Combine C = Combine::kAdd, Side S = Side::kPlain, class ML,
+          class MR, class MC>
+inline void product(const ML& L, const MR& R, MC& out) {
+  constexpr int N = ML::RowsAtCompileTime, K = ML::ColsAtCompileTime;
+  constexpr int M = MC::ColsAtCompileTime;
+  static_assert(N > 0 && K > 0 && M > 0, "fixed sizes only");
+  static_assert(MC::RowsAtCompileTime == N, "C has the rows of L");
+  static_assert(S == Side::kPlain ? (MR::RowsAtCompileTime == K && MR::ColsAtCompileTime == M)
+                                  : (MR::RowsAtCompileTime == M && MR::ColsAtCompileTime == K),
+                "R does not match L and C");
+  static_assert(P == Part::kFull || N == M, "the lower part needs a square C");
+  static_assert(!ML::IsRowMajor || K == 1, "column-major L");
+  static_assert(!MC::IsRowMajor || M == 1, "column-major C");
+  static_assert(!MR::IsRowMajor || MR::RowsAtCompileTime == 1 || MR::ColsAtCompileTime == 1,
+                "column-major R");
+#if TRON_SMALL_PRODUCTS_SSE2
+  if constexpr (N % 2 == 0) {
+    TRON_ASSERT(packet_aligned(L) && packet_aligned(out));
+    sse2::product_columns<N, K, P, C, S, M>(L.data(), R.data(), out.data(),
+                                            std::make_integer_sequence<int, M>());
+    return;
+  }
+#endif
+  if constexpr (S == Side::kPlain) {
+    if constexpr (C == Combine::kAdd) {
+      out.noalias() += L * R;
+    } else {
+      out.noalias() = L * R;
+    }
+  } else {
+    if constexpr (C == Combine::kAdd) {
+      out.noalias() += L * R.transpose();
+    } else {
+      out.noalias() = L * R.transpose();
+    }
+  }
+}
+
+/// C (K x M) = or += L' R with L (N x K) and R (N x M): dot products of columns. With
+/// Part::kLower (K == M) only the entries on and below the diagonal are written.
+template <Part P = Part::kFull, Combine C = Combine::kAdd, class ML, class MR, class MC>
+inline void transposed_product(const ML& L, const MR& R, MC& out) {
+  constexpr int N = ML::RowsAtCompileTime, K = ML::ColsAtCompileTime;
+  constexpr int M = MR::ColsAtCompileTime;
+  static_assert(N > 0 && K > 0 && M > 0, "fixed sizes only");
+  static_assert(MR::RowsAtCompileTime == N, "R has the rows of L");
+  static_assert(MC::RowsAtCompileTime == K && MC::ColsAtCompileTime == M, "C is K x M");
+  static_assert(P == Part::kFull || K == M, "the lower part needs a square C");
+  static_assert(!ML::IsRowMajor || K == 1, "column-major L");
+  static_assert(!MR::IsRowMajor || M == 1, "column-major R");
+  static_assert(!MC::IsRowMajor || M == 1 || K == 1, "column-major C");
+#if TRON_SMALL_PRODUCTS_SSE2
+  if constexpr (N % 2 == 0) {
+    TRON_ASSERT(packet_aligned(L) && packet_aligned(R));
+    sse2::dot_entries<N, K, M, P, C>(L.data(), R.data(), out.data(),
+                                     std::make_integer_sequence<int, K * M>());
+    return;
+  }
+#endif
+  if constexpr (C == Combine::kAdd) {
+    out.noalias() += L.transpose() * R;
+  } else {
+    out.noalias() = L.transpose() * R;
+  }
+}
+
+/// Copies the strict lower triangle of the square fixed-size V into its upper one.
+template <class MV>
+inline void mirror_lower(MV& V) {
+  constexpr int N = MV::RowsAtCompileTime;
+  static_assert(N > 0 && MV::ColsAtCompileTime == N, "square, fixed size");
+#pragma GCC unroll 8
+  for (int j = 1; j < N; ++j) {
+#pragma GCC unroll 8
+    for (int i = 0; i < j; ++i) V(i, j) = V(j, i);
+  }
+}
+
+}  // namespace tron::solvers::detail

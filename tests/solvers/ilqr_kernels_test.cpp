@@ -1,0 +1,235 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026 the tron authors
+// The small fixed-size products of the iLQR passes against Eigen's full products on random
+// instances, and the fixed-size iLQR workspace against the dynamic-size one (the same
+// iteration computed by the two code paths) on linear and nonlinear problems.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+
+#include "solvers/satellite_problem.hpp"
+#include "solvers/test_models.hpp"
+#include "src/solvers/ilqr_workspace.hpp"
+#include "src/solvers/small_products.hpp"
+#include "tron/ocp/dual_weights.hpp"
+#include "tron/solvers/active_piece_objective.hpp"
+#include "tron/solvers/smoothed_objective.hpp"
+
+namespace tron::solvers {
+namespace {
+
+using detail::Combine;
+using detail::Part;
+using detail::Side;
+
+template <int R, int C>
+Eigen::Matrix<double, R, C> random_matrix(std::mt19937& rng) {
+  std::uniform_real_distribution<double> dist(-2.0, 2.0);
+  Eigen::Matrix<double, R, C> M;
+  for (int j = 0; j < C; ++j) {
+    for (int i = 0; i < R; ++i) M(i, j) = dist(rng);
+  }
+  return M;
+}
+
+// Largest |a - b| over the entries the part covers (row >= column for kLower).
+template <class MA, class MB>
+double max_error(const MA& a, const MB& b, Part part) {
+  double e = 0.0;
+  for (int j = 0; j < a.cols(); ++j) {
+    for (int i = part == Part::kLower ? j : 0; i < a.rows(); ++i) {
+      e = std::max(e, std::abs(a(i, j) - b(i, j)));
+    }
+  }
+  return e;
+}
+
+// C += L R, C = L R, C += L R' and their lower parts, and C += L'R, against Eigen.
+template <int N, int K, int M>
+void check_products(std::mt19937& rng) {
+  SCOPED_TRACE(testing::Message() << N << " x " << K << " x " << M);
+  const double tol = 1e-13 * K;
+  for (int rep = 0; rep < 20; ++rep) {
+    const Eigen::Matrix<double, N, K> L = random_matrix<N, K>(rng);
+    const Eigen::Matrix<double, K, M> R = random_matrix<K, M>(rng);
+    const Eigen::Matrix<double, M, K> Rt = R.transpose();
+    const Eigen::Matrix<double, N, M> C0 = random_matrix<N, M>(rng);
+    const Eigen::Matrix<double, N, M> added = C0 + L * R;
+
+    Eigen::Matrix<double, N, M> C = C0;
+    detail::product(L, R, C);
+    EXPECT_LE(max_error(C, added, Part::kFull), tol);
+    C = C0;
+    detail::product<Part::kFull, Combine::kAssign>(L, R, C);
+    EXPECT_LE(max_error(C, (L * R).eval(), Part::kFull), tol);
+    C = C0;
+    detail::product<Part::kFull, Combine::kAdd, Side::kTransposed>(L, Rt, C);
+    EXPECT_LE(max_error(C, added, Part::kFull), tol);
+
+    // C'C-like products: L'L2 for a second left factor.
+    const Eigen::Matrix<double, N, M> L2 = random_matrix<N, M>(rng);
+    const Eigen::Matrix<double, K, M> T0 = random_matrix<K, M>(rng);
+    Eigen::Matrix<double, K, M> Tc = T0;
+    detail::transposed_product(L, L2, Tc);
+    EXPECT_LE(max_error(Tc, (T0 + L.transpose() * L2).eval(), Part::kFull), tol);
+    Tc = T0;
+    detail::transposed_product<Part::kFull, Combine::kAssign>(L, L2, Tc);
+    EXPECT_LE(max_error(Tc, (L.transpose() * L2).eval(), Part::kFull), tol);
+
+    if constexpr (N == M) {
+      C = C0;
+      detail::product<Part::kLower>(L, R, C);
+      EXPECT_LE(max_error(C, added, Part::kLower), tol);
+      C = C0;
+      detail::product<Part::kLower, Combine::kAdd, Side::kTransposed>(L, Rt, C);
+      EXPECT_LE(max_error(C, added, Part::kLower), tol);
+      // Entries well above the diagonal are left alone (the lower part is half the work).
+      if constexpr (N >= 4 && N % 2 == 0 && TRON_SMALL_PRODUCTS_SSE2) {
+        EXPECT_EQ(C(0, N - 1), C0(0, N - 1));
+      }
+    }
+    if constexpr (K == M) {
+      Tc = T0;
+      detail::transposed_product<Part::kLower>(L, L2.template leftCols<M>().eval(), Tc);
+      const Eigen::Matrix<double, K, M> full = T0 + L.transpose() * L2.template leftCols<M>();
+      EXPECT_LE(max_error(Tc, full, Part::kLower), tol);
+    }
+  }
+}
+
+TEST(SmallProducts, MatchEigenOnRandomInstances) {
+  std::mt19937 rng(7);
+  check_products<6, 6, 6>(rng);  // Vxx A, A'(Vxx A)
+  check_products<6, 6, 3>(rng);  // Vxx B, A'(Vxx B)
+  check_products<6, 3, 6>(rng);  // Qux'K
+  check_products<6, 3, 3>(rng);  // Qux'Quu^-1, B'(Vxx B)
+  check_products<6, 6, 1>(rng);  // A'p
+  check_products<6, 3, 1>(rng);  // B'p, Qux'k
+  check_products<4, 2, 4>(rng);
+  check_products<4, 4, 2>(rng);
+  check_products<3, 3, 3>(rng);  // odd rows: the Eigen path
+  check_products<3, 2, 3>(rng);
+  check_products<2, 1, 2>(rng);
+  check_products<8, 5, 8>(rng);
+}
+
+TEST(SmallProducts, MirrorLowerMakesTheMatrixSymmetric) {
+  std::mt19937 rng(3);
+  Eigen::Matrix<double, 6, 6> V = random_matrix<6, 6>(rng);
+  const Eigen::Matrix<double, 6, 6> V0 = V;
+  detail::mirror_lower(V);
+  for (int j = 0; j < 6; ++j) {
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(V(i, j), i >= j ? V0(i, j) : V0(j, i));
+  }
+}
+
+// The same iterations by the fixed-size and the dynamic-size workspace from the same start,
+// to relative tolerance `tol` on the controls (and tighter on the objective).
+template <int Nx, int Nu>
+void expect_same_runs(const ocp::Problem& problem,
+                      StageObjective& objective,
+                      const Eigen::MatrixXd& u0,
+                      int iterations,
+                      double mu,
+                      double tol) {
+  IlqrOptions options;
+  IlqrWorkspaceT<Nx, Nu> fixed(problem, options);
+  IlqrWorkspaceT<Eigen::Dynamic, Eigen::Dynamic> dynamic(problem, options);
+  fixed.mu = dynamic.mu = mu;
+  Eigen::MatrixXd u_fixed = u0, u_dynamic = u0, x_fixed, x_dynamic;
+  const double inf = std::numeric_limits<double>::infinity();
+  const IlqrRun a = fixed.run(objective, u_fixed, x_fixed, 0.0, iterations, inf, nullptr);
+  const IlqrRun b = dynamic.run(objective, u_dynamic, x_dynamic, 0.0, iterations, inf, nullptr);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.status, b.status) << a.reason << " / " << b.reason;
+  const double scale = std::max(1.0, u_dynamic.cwiseAbs().maxCoeff());
+  EXPECT_LE((u_fixed - u_dynamic).cwiseAbs().maxCoeff(), tol * scale);
+  EXPECT_GT((u_fixed - u0).cwiseAbs().maxCoeff(), 1e3 * tol * scale) << "no step was taken";
+  EXPECT_NEAR(a.objective, b.objective, 1e-2 * tol * std::max(1.0, std::abs(b.objective)));
+  EXPECT_NEAR(a.gradient_norm, b.gradient_norm, 10.0 * tol * std::max(1.0, b.gradient_norm));
+  EXPECT_EQ(fixed.counters.line_search_steps, dynamic.counters.line_search_steps);
+  EXPECT_EQ(fixed.mu, dynamic.mu);
+}
+
+// The satellite's Riccati recursion is ill-conditioned (large time step, terminal weight 100):
+// the two code paths agree to about 1e-8 relative after one iteration (and the general code
+// run at fixed sizes agrees with it no better).
+TEST(IlqrWorkspace, FixedSizeMatchesDynamicOnTheSatellite) {
+  const ocp::Problem problem = test::satellite_problem();
+  ocp::DualWeights duals(problem);
+  SmoothedObjective smoothed(problem, duals, 0.1);
+  ActivePieceObjective active(problem);
+  const Eigen::MatrixXd u0 = Eigen::MatrixXd::Constant(3, 100, 0.01);
+  for (double mu : {0.0, 1e-3}) {  // the short and the general value update
+    SCOPED_TRACE(mu);
+    expect_same_runs<6, 3>(problem, smoothed, u0, 1, mu, 1e-6);
+    expect_same_runs<6, 3>(problem, active, u0, 1, mu, 1e-6);
+  }
+}
+
+// x = (px, py, heading, speed), u = (acceleration, turn rate).
+class Car final : public ocp::Dynamics {
+ public:
+  int state_dim() const override { return 4; }
+  int control_dim() const override { return 2; }
+  void step(int, const Eigen::Ref<const Eigen::VectorXd>& x,
+            const Eigen::Ref<const Eigen::VectorXd>& u,
+            Eigen::Ref<Eigen::VectorXd> x_next) const override {
+    x_next[0] = x[0] + dt_ * x[3] * std::cos(x[2]);
+    x_next[1] = x[1] + dt_ * x[3] * std::sin(x[2]);
+    x_next[2] = x[2] + dt_ * u[1];
+    x_next[3] = x[3] + dt_ * u[0];
+  }
+  void linearize(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                 const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> x_next,
+                 Eigen::Ref<Eigen::MatrixXd> fx, Eigen::Ref<Eigen::MatrixXd> fu) const override {
+    step(t, x, u, x_next);
+    fx.setIdentity();
+    fx(0, 2) = -dt_ * x[3] * std::sin(x[2]);
+    fx(0, 3) = dt_ * std::cos(x[2]);
+    fx(1, 2) = dt_ * x[3] * std::cos(x[2]);
+    fx(1, 3) = dt_ * std::sin(x[2]);
+    fu.setZero();
+    fu(2, 1) = dt_;
+    fu(3, 0) = dt_;
+  }
+  std::unique_ptr<ocp::Dynamics> clone() const override { return std::make_unique<Car>(*this); }
+
+ private:
+  double dt_ = 0.1;
+};
+
+TEST(IlqrWorkspace, FixedSizeMatchesDynamicOnANonlinearProblem) {
+  const int T = 40, n = 4, m = 2;
+  Eigen::MatrixXd H = 0.01 * Eigen::MatrixXd::Identity(n + m, n + m);
+  H.bottomRightCorner(m, m) = 0.1 * Eigen::MatrixXd::Identity(m, m);
+  H(0, 4) = H(4, 0) = 0.005;  // a cross term: lux != 0
+  Eigen::VectorXd goal(4);
+  goal << 1.0, 0.6, 0.3, 0.0;
+  const Eigen::MatrixXd HT = 10.0 * Eigen::MatrixXd::Identity(n, n);
+  ocp::Cost stage, terminal;
+  stage.set_smooth(std::make_unique<test::TestQuadratic>(H, Eigen::VectorXd::Zero(n + m)));
+  stage.add_max_term(test::abs_control(n, m, 0, 0.3));
+  stage.add_max_term(test::abs_control(n, m, 1, 0.3));
+  terminal.set_smooth(
+      std::make_unique<test::TestQuadratic>(HT, -HT * goal, 0.5 * goal.dot(HT * goal)));
+  const ocp::Problem problem(T, Eigen::VectorXd::Zero(n), std::make_unique<Car>(),
+                             std::move(stage), std::move(terminal));
+  ocp::DualWeights duals(problem);
+  SmoothedObjective smoothed(problem, duals, 0.05);
+  ActivePieceObjective active(problem);
+  const Eigen::MatrixXd u0 = Eigen::MatrixXd::Constant(m, T, 0.2);
+  for (double mu : {0.0, 1e-2}) {
+    SCOPED_TRACE(mu);
+    expect_same_runs<4, 2>(problem, smoothed, u0, 1, mu, 1e-10);
+    expect_same_runs<4, 2>(problem, smoothed, u0, 6, mu, 1e-8);
+    expect_same_runs<4, 2>(problem, active, u0, 6, mu, 1e-8);
+  }
+}
+
+}  // namespace
+}  // namespace tron::solvers
