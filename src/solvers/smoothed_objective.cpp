@@ -50,8 +50,24 @@ void SmoothedObjective::set_duals(const ocp::DualWeights& duals) {
 
 namespace {
 
+// When the exponents z = log theta + g / eta of a two-piece term differ by more than
+// kNegligibleGap, the smaller piece's relative weight r = exp(-|z_1 - z_2|) is below
+// exp(-708) < 2^-1021, i.e. below the smallest normal double, and it is taken as exactly 0
+// without calling exp and log1p: the larger piece's weight 1 / (1 + r) rounds to 1 anyway and
+// log1p(r) = r is far below the rounding error of the value, while what is dropped from the
+// gradient (r grad g) and the Hessian (r hess g and r / eta (grad g_1 - grad g_2)(...)') is
+// subnormal for derivatives and an eta of any sane scale (|grad g|^2 / eta < 1e290). This also
+// keeps subnormals (slow on x86) out of the arithmetic. So a hinge max(0, h) whose h piece is
+// that far below contributes exactly eta log theta_0 and no derivatives (only its h is
+// evaluated), and one whose zero piece is that far below is h + eta log theta_h with the
+// derivatives of h.
+constexpr double kNegligibleGap = 708.0;
+
 // Two pieces: eta log(theta_1 exp(g_1 / eta) + theta_2 exp(g_2 / eta)) and its weights, shifted
-// by the larger exponent (as core::smooth_max; the first maximiser on ties).
+// by the larger exponent (as core::smooth_max; the first maximiser on ties), written as
+// g_b + eta (log theta_b + log1p(r)) so that a large g / eta is never multiplied back by eta.
+// Scalar libm exp and log1p: Eigen's vectorised exp and log of four lanes at a time took more
+// instructions and time than four scalar calls (SSE2 packets of two doubles).
 inline double smooth_max2(double g1,
                           double g2,
                           double log_theta1,
@@ -62,10 +78,20 @@ inline double smooth_max2(double g1,
   const double z1 = log_theta1 + g1 / eta;
   const double z2 = log_theta2 + g2 / eta;
   if (z1 >= z2) {
+    if (z2 - z1 < -kNegligibleGap) {
+      *lambda1 = 1.0;
+      *lambda2 = 0.0;
+      return g1 + eta * log_theta1;
+    }
     const double r = std::exp(z2 - z1);
     *lambda1 = 1.0 / (1.0 + r);
     *lambda2 = r * *lambda1;
     return g1 + eta * (log_theta1 + std::log1p(r));
+  }
+  if (z1 - z2 < -kNegligibleGap) {  // false for a NaN, which goes on into the result
+    *lambda1 = 0.0;
+    *lambda2 = 1.0;
+    return g2 + eta * log_theta2;
   }
   const double r = std::exp(z1 - z2);
   *lambda2 = 1.0 / (1.0 + r);
@@ -73,59 +99,103 @@ inline double smooth_max2(double g1,
   return g2 + eta * (log_theta2 + std::log1p(r));
 }
 
-// The |a u_i| terms of a step (pieces g = a u_i and -g), smoothed kAbsBatch at a time so that
-// their exponentials and logarithms are one vectorised Eigen exp and log each instead of a libm
-// exp and log1p per term. Unused lanes hold zeros and are ignored.
-constexpr int kAbsBatch = 4;
-using AbsArray = Eigen::Array<double, kAbsBatch, 1>;
-
-struct AbsBatch {
-  int count = 0;
-  AbsArray g = AbsArray::Zero();    // a u_i
-  AbsArray lt1 = AbsArray::Zero();  // log theta of the pieces g and -g
-  AbsArray lt2 = AbsArray::Zero();
-  int index[kAbsBatch] = {0, 0, 0, 0};
-  double a[kAbsBatch] = {0.0, 0.0, 0.0, 0.0};
-
-  void add(double a_i, int i, double u_i, const double* lt) {
-    a[count] = a_i;
-    index[count] = i;
-    g[count] = a_i * u_i;
-    lt1[count] = lt[0];
-    lt2[count] = lt[1];
-    ++count;
-  }
-  void clear() {
-    count = 0;
-    g.setZero();
-    lt1.setZero();
-    lt2.setZero();
-  }
-
-  // Smoothed values eta log(theta_1 e^{g/eta} + theta_2 e^{-g/eta}) summed over the batch, and
-  // the weights of the two pieces (softmax of z = log theta + (g, -g)/eta; the first maximiser
-  // on ties, as core::smooth_max).
-  double smooth(double eta, AbsArray& lambda1, AbsArray& lambda2) const {
-    const AbsArray z1 = lt1 + g / eta;
-    const AbsArray z2 = lt2 - g / eta;
-    const AbsArray gap = -(z1 - z2).abs();  // <= 0
-    // Below -708 exp(gap) < 3.3e-308 (and Eigen's exp clamps its argument): take 0 there,
-    // which keeps denormals out of the arithmetic.
-    const AbsArray r = (gap < -708.0).select(AbsArray::Zero(), gap.exp());
-    const AbsArray s = 1.0 + r;
-    const AbsArray big = s.inverse();
-    const AbsArray small = r * big;
-    // log1p(r) from log(1 + r) with the correction r / ((1 + r) - 1) (exact for s = 1).
-    const AbsArray log1p_r = (s == 1.0).select(r, s.log() * (r / (s - 1.0)));
-    const AbsArray value = eta * (z1.max(z2) + log1p_r);
-    const auto first = z1 >= z2;
-    lambda1 = first.select(big, small);
-    lambda2 = first.select(small, big);
-    double total = 0.0;
-    for (int j = 0; j < count; ++j) total += value[j];
-    return total;
-  }
+// A hinge max(0, h) of a step (HingeKind), with what its derivatives need: the disc's offset
+// (dx, dy) from the centre and its length r.
+struct Hinge {
+  const detail::TermEntry* entry = nullptr;
+  double h = 0.0;
+  double dx = 0.0, dy = 0.0, r = 0.0;
 };
+
+inline Hinge evaluate_hinge(const detail::TermTable& table,
+                            const detail::TermEntry& e,
+                            int n,
+                            const Eigen::Ref<const Eigen::VectorXd>& x,
+                            const Eigen::Ref<const Eigen::VectorXd>& u) {
+  Hinge hinge;
+  hinge.entry = &e;
+  if (e.hinge == detail::HingeKind::kDisc) {
+    const detail::DiscData& d = table.disc(e);
+    hinge.dx = x[d.ix] - d.cx;
+    hinge.dy = x[d.iy] - d.cy;
+    hinge.r = std::sqrt(hinge.dx * hinge.dx + hinge.dy * hinge.dy);
+    hinge.h = d.weight * (d.radius - hinge.r);  // as ocp::DiscHinge
+    return hinge;
+  }
+  const detail::HingeNonzero* nz = table.hinge_nonzeros(e);
+  double h = e.hinge_b;
+  for (int j = 0; j < e.hinge_count; ++j) h += nz[j].value * (nz[j].pos < n ? x[nz[j].pos] : u[nz[j].pos - n]);
+  hinge.h = h;
+  return hinge;
+}
+
+// lx, lu += w grad h; with `hessians`, lxx, lux, luu += w hess h + c grad h grad h' (c: the
+// curvature lambda_0 lambda_h / eta of the smoothing; the lower blocks only, as everywhere).
+inline void add_hinge_derivatives(const detail::TermTable& table,
+                                  const Hinge& hinge,
+                                  double w,
+                                  double c,
+                                  bool hessians,
+                                  int n,
+                                  Eigen::Ref<Eigen::VectorXd> lx,
+                                  Eigen::Ref<Eigen::VectorXd> lu,
+                                  Eigen::Ref<Eigen::MatrixXd> lxx,
+                                  Eigen::Ref<Eigen::MatrixXd> lux,
+                                  Eigen::Ref<Eigen::MatrixXd> luu) {
+  const detail::TermEntry& e = *hinge.entry;
+  if (e.hinge == detail::HingeKind::kDisc) {
+    if (!(hinge.r > 0.0)) return;  // at the centre: zero gradient and Hessian (ocp::DiscHinge)
+    const detail::DiscData& d = table.disc(e);
+    const double k = -d.weight / hinge.r;
+    const double gx = k * hinge.dx, gy = k * hinge.dy;
+    lx[d.ix] += w * gx;
+    lx[d.iy] += w * gy;
+    if (!hessians) return;
+    if (c != 0.0) {
+      double s = c * gx;
+      lxx(d.ix, d.ix) += s * gx;
+      lxx(d.iy, d.ix) += s * gy;
+      s = c * gy;
+      lxx(d.ix, d.iy) += s * gx;
+      lxx(d.iy, d.iy) += s * gy;
+    }
+    if (w != 0.0) {
+      // w weight hess(radius - r) = -(w weight / r^3) (r^2 I - d d'), as ocp::DiscHinge.
+      const double r2 = hinge.dx * hinge.dx + hinge.dy * hinge.dy;
+      const double q = -w * d.weight / (r2 * hinge.r);
+      lxx(d.ix, d.ix) += q * hinge.dy * hinge.dy;
+      lxx(d.iy, d.iy) += q * hinge.dx * hinge.dx;
+      lxx(d.ix, d.iy) -= q * hinge.dx * hinge.dy;
+      lxx(d.iy, d.ix) -= q * hinge.dx * hinge.dy;
+    }
+    return;
+  }
+  const detail::HingeNonzero* nz = table.hinge_nonzeros(e);
+  const int count = e.hinge_count;
+  for (int j = 0; j < count; ++j) {
+    const int p = nz[j].pos;
+    if (p < n) {
+      lx[p] += w * nz[j].value;
+    } else {
+      lu[p - n] += w * nz[j].value;
+    }
+  }
+  if (!hessians || c == 0.0) return;
+  for (int jc = 0; jc < count; ++jc) {
+    const int col = nz[jc].pos;
+    const double s = c * nz[jc].value;
+    for (int jr = 0; jr < count; ++jr) {
+      const int row = nz[jr].pos;
+      if (row < n && col < n) {
+        lxx(row, col) += s * nz[jr].value;
+      } else if (row >= n && col < n) {
+        lux(row - n, col) += s * nz[jr].value;
+      } else if (row >= n) {
+        luu(row - n, col - n) += s * nz[jr].value;
+      }
+    }
+  }
+}
 
 // Log-weights of the terms of step t, one after another (DualWeights stores them flat).
 inline const double* step_log_theta(const ocp::DualWeights& duals, int t, int terms) {
@@ -143,26 +213,23 @@ double SmoothedObjective::value(int t,
   const int terms = cost.num_max_terms();
   const double* log_theta = step_log_theta(*duals_, t, terms);
   double l1 = 0.0, l2 = 0.0;
-  AbsBatch batch;
-  AbsArray lambda1, lambda2;
   for (int i = 0; i < terms; ++i) {
     const detail::TermEntry& e = table_.entry(t, i);
     const int k = e.pieces;
+    const double* lt = log_theta;
+    log_theta += k;
     if (e.kind == detail::TermKind::kControlAbs) {
-      batch.add(e.a, e.index, u[e.index], log_theta);
-      if (batch.count == kAbsBatch) {
-        total += batch.smooth(eta_, lambda1, lambda2);
-        batch.clear();
-      }
+      const double g = e.a * u[e.index];
+      total += smooth_max2(g, -g, lt[0], lt[1], eta_, &l1, &l2);
+    } else if (e.hinge != detail::HingeKind::kNone) {
+      total += smooth_max2(0.0, evaluate_hinge(table_, e, n_, x, u).h, lt[0], lt[1], eta_, &l1, &l2);
     } else {
       const auto g = table_.evaluate(cost, t, i, e, x, u, false, pieces_).g;
       total +=
-          k == 2 ? smooth_max2(g[0], g[1], log_theta[0], log_theta[1], eta_, &l1, &l2)
-                 : core::smooth_max_value(g, Eigen::Map<const Eigen::VectorXd>(log_theta, k), eta_);
+          k == 2 ? smooth_max2(g[0], g[1], lt[0], lt[1], eta_, &l1, &l2)
+                 : core::smooth_max_value(g, Eigen::Map<const Eigen::VectorXd>(lt, k), eta_);
     }
-    log_theta += k;
   }
-  if (batch.count > 0) total += batch.smooth(eta_, lambda1, lambda2);
   return total;
 }
 
@@ -187,20 +254,6 @@ double SmoothedObjective::evaluate(int t,
   if (cost.smooth() != nullptr) total = cost.smooth()->add_derivatives(t, x, u, lx, lu, lxx, lux, luu);
   const int terms = cost.num_max_terms();
   const double* log_theta = step_log_theta(*duals_, t, terms);
-  AbsBatch batch;
-  AbsArray lambda1, lambda2;
-  // Gradient a (lambda_1 - lambda_2), curvature (1/eta) 4 a^2 lambda_1 lambda_2 (for the
-  // gradient pass too: it is free here).
-  const auto flush = [&]() {
-    total += batch.smooth(eta_, lambda1, lambda2);
-    for (int j = 0; j < batch.count; ++j) {
-      const double a = batch.a[j];
-      const int r = batch.index[j];
-      lu[r] += a * (lambda1[j] - lambda2[j]);
-      luu(r, r) += 4.0 * a * a * lambda1[j] * lambda2[j] / eta_;
-    }
-    batch.clear();
-  };
   for (int i = 0; i < terms; ++i) {
     const detail::TermEntry& e = table_.entry(t, i);
     const int k = e.pieces;
@@ -208,8 +261,23 @@ double SmoothedObjective::evaluate(int t,
     log_theta += k;
     double l1 = 0.0, l2 = 0.0;
     if (e.kind == detail::TermKind::kControlAbs) {
-      batch.add(e.a, e.index, u[e.index], lt);
-      if (batch.count == kAbsBatch) flush();
+      // Gradient a (lambda_1 - lambda_2), curvature (1/eta) 4 a^2 lambda_1 lambda_2 (for the
+      // gradient pass too: it is free here).
+      const double a = e.a, g = a * u[e.index];
+      total += smooth_max2(g, -g, lt[0], lt[1], eta_, &l1, &l2);
+      lu[e.index] += a * (l1 - l2);
+      luu(e.index, e.index) += 4.0 * a * a * l1 * l2 / eta_;
+      continue;
+    }
+    if (e.hinge != detail::HingeKind::kNone) {
+      // Gradient lambda_h grad h, Hessian lambda_h hess h + (lambda_0 lambda_h / eta) grad h
+      // grad h'; nothing but the value when lambda_h = 0 (kNegligibleGap).
+      const Hinge hinge = evaluate_hinge(table_, e, n_, x, u);
+      total += smooth_max2(0.0, hinge.h, lt[0], lt[1], eta_, &l1, &l2);
+      if (l2 != 0.0) {
+        add_hinge_derivatives(table_, hinge, l2, l1 * l2 / eta_, hessians, n_, lx, lu, lxx, lux,
+                              luu);
+      }
       continue;
     }
     const detail::TermPieces p = table_.evaluate(cost, t, i, e, x, u, true, pieces_);
@@ -269,7 +337,6 @@ double SmoothedObjective::evaluate(int t,
     if (hessians && e.curved)
       cost.max_term(i).add_weighted_hessians(t, x, u, lambda, lxx, lux, luu);
   }
-  if (batch.count > 0) flush();
   return total;
 }
 

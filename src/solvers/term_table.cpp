@@ -5,6 +5,8 @@
 
 #include <algorithm>
 
+#include "tron/ocp/max_terms.hpp"
+
 namespace tron::solvers::detail {
 namespace {
 
@@ -68,7 +70,23 @@ TermTable::TermTable(const ocp::Problem& problem) : n_(problem.state_dim()) {
           data_.insert(data_.end(), gx.data(), gx.data() + gx.size());
           data_.insert(data_.end(), gu.data(), gu.data() + gu.size());
           data_.insert(data_.end(), g.data(), g.data() + g.size());
+          // A hinge: the first piece is identically zero, the second is h.
+          if (e.pieces == 2 && g[0] == 0.0 && gx.col(0).isZero(0.0) && gu.col(0).isZero(0.0)) {
+            e.hinge = HingeKind::kAffine;
+            e.hinge_data = static_cast<int>(hinge_nonzeros_.size());
+            e.hinge_b = g[1];
+            for (int r = 0; r < n_ + mt; ++r) {
+              const double a = r < n_ ? gx(r, 1) : gu(r - n_, 1);
+              if (a != 0.0) hinge_nonzeros_.push_back({r, a});
+            }
+            e.hinge_count = static_cast<int>(hinge_nonzeros_.size()) - e.hinge_data;
+          }
         }
+      } else if (const auto* disc = dynamic_cast<const ocp::DiscHinge*>(&term)) {
+        e.hinge = HingeKind::kDisc;
+        e.hinge_data = static_cast<int>(discs_.size());
+        discs_.push_back({disc->ix(), disc->iy(), disc->centre()[0], disc->centre()[1],
+                          disc->radius(), disc->weight()});
       }
       entries_.push_back(e);
     }
