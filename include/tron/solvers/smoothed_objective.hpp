@@ -5,6 +5,10 @@
 // with gradient grad f + sum_i sum_j lambda_ij grad g_ij and the exact Hessian
 // hess f + sum_ij lambda_ij hess g_ij + (1/eta) sum_ij lambda_ij (grad g_ij - gbar_i)(...)^T,
 // lambda_i = softmax(log theta_i + g_i / eta) (core/smoothing.hpp).
+// Terms |a u_i| and hinges max(0, h) (ocp::disc_hinge, affine hinges such as ocp::hinge) are
+// evaluated in place from data cached at construction (detail::TermTable); in a two-piece
+// term a piece whose relative weight is below exp(-708) is treated as weight 0 (no exp, no
+// derivatives), which is exact to rounding (see kNegligibleGap in the source).
 #pragma once
 
 #include <Eigen/Core>
