@@ -714,6 +714,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       detail::transposed_product<Part::kLower>(B, VxxFu_, Quu_);
       // Here Qxx_ (lower triangle), Qxu_ = Qux' and Quu_ (lower triangle) are complete: terms
       // of the Q-function that do not come from lx, lxx, ..., A and B are added at this point.
+      if (second_order) add_dynamics_curvature_transposed(t);
       detail::mirror_lower(Quu_);
       if (!gains_fixed(t, mu_value, rcond)) return false;
       const VecU& k = k_[t];
@@ -1047,6 +1048,12 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   void add_dynamics_curvature(int t) {
     problem_.dynamics().add_second_order(t, xcol(*x_linearized_, t), ucol(*u_linearized_, t),
                                          Vx_, Qxx_, Qux_, Quu_);
+  }
+  // The same for backward_fixed, which forms Qxu_ = Qux' (Qux_ is scratch there).
+  void add_dynamics_curvature_transposed(int t) {
+    Qux_.setZero();
+    add_dynamics_curvature(t);
+    Qxu_ += Qux_.transpose();
   }
 };
 

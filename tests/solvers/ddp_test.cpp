@@ -153,7 +153,7 @@ TEST(DdpModel, SecondOrderTermMatchesDifferencesOfTheJacobians) {
   }
 }
 
-// Fixed-size (n 3, m 2) and runtime-size (n 5) solver code.
+// The solver code for fixed odd (n 3, m 2) and even (n 4) sizes, and runtime sizes (n 5).
 class DdpVersusGaussNewton : public ::testing::TestWithParam<int> {};
 
 TEST_P(DdpVersusGaussNewton, SameStationaryPointInFewerIterations) {
@@ -202,7 +202,7 @@ TEST_P(DdpVersusGaussNewton, SameStationaryPointInFewerIterations) {
   EXPECT_GE(quadratic_steps, 2);
 }
 
-INSTANTIATE_TEST_SUITE_P(Sizes, DdpVersusGaussNewton, ::testing::Values(0, 2));
+INSTANTIATE_TEST_SUITE_P(Sizes, DdpVersusGaussNewton, ::testing::Values(0, 1, 2));
 
 // From a start where the costates are large and the curvature indefinite, every accepted DDP
 // step still decreases the objective (the line search rejects the others; Levenberg-Marquardt
