@@ -17,6 +17,10 @@ SmoothedObjective::SmoothedObjective(const ocp::Problem& problem,
                                      double eta)
     : problem_(&problem),
       table_(problem),
+      stage_quadratic_(problem.stage_cost().smooth()),
+      terminal_quadratic_(problem.terminal_cost().smooth()),
+      log_theta_offset_(problem.horizon() + 1, 0),
+      all_abs_(problem.horizon() + 1, 0),
       duals_(&duals),
       eta_(eta),
       n_(problem.state_dim()),
@@ -29,6 +33,16 @@ SmoothedObjective::SmoothedObjective(const ocp::Problem& problem,
       H_(n_ + m_, n_ + m_) {
   set_eta(eta);
   set_duals(duals);
+  // Where each step's log-weights start in the flat storage: the same for all duals sized for
+  // the problem (set_duals() checks the sizes).
+  for (int t = 0; t <= problem.horizon(); ++t) {
+    if (duals.num_terms(t) > 0) log_theta_offset_[t] = duals.log_theta(t, 0).data() - duals.flat().data();
+    bool abs_only = problem.control_dim() > 0;
+    for (int i = 0; i < duals.num_terms(t); ++i) {
+      abs_only = abs_only && table_.entry(t, i).kind == detail::TermKind::kControlAbs;
+    }
+    all_abs_[t] = abs_only ? 1 : 0;
+  }
 }
 
 void SmoothedObjective::set_eta(double eta) {
@@ -67,8 +81,9 @@ constexpr double kNegligibleGap = 708.0;
 // by the larger exponent (as core::smooth_max; the first maximiser on ties), written as
 // g_b + eta (log theta_b + log1p(r)) so that a large g / eta is never multiplied back by eta.
 // Scalar libm exp and log1p: Eigen's vectorised exp and log of four lanes at a time took more
-// instructions and time than four scalar calls (SSE2 packets of two doubles).
-inline double smooth_max2(double g1,
+// instructions and time than four scalar calls (SSE2 packets of two doubles). Inlined: it is
+// called once per term and step.
+[[gnu::always_inline]] inline double smooth_max2(double g1,
                           double g2,
                           double log_theta1,
                           double log_theta2,
@@ -197,10 +212,6 @@ inline void add_hinge_derivatives(const detail::TermTable& table,
   }
 }
 
-// Log-weights of the terms of step t, one after another (DualWeights stores them flat).
-inline const double* step_log_theta(const ocp::DualWeights& duals, int t, int terms) {
-  return terms > 0 ? duals.log_theta(t, 0).data() : nullptr;
-}
 
 }  // namespace
 
@@ -211,7 +222,8 @@ double SmoothedObjective::value(int t,
                                                   : problem_->terminal_cost();
   double total = cost.smooth() != nullptr ? cost.smooth()->value(t, x, u) : 0.0;
   const int terms = cost.num_max_terms();
-  const double* log_theta = step_log_theta(*duals_, t, terms);
+  // The log-weights of the step's terms, one after another (DualWeights stores them flat).
+  const double* log_theta = duals_->flat().data() + log_theta_offset_[t];
   double l1 = 0.0, l2 = 0.0;
   for (int i = 0; i < terms; ++i) {
     const detail::TermEntry& e = table_.entry(t, i);
@@ -245,15 +257,43 @@ double SmoothedObjective::evaluate(int t,
   const ocp::Cost& cost = t < problem_->horizon() ? problem_->stage_cost()
                                                   : problem_->terminal_cost();
   const int m = static_cast<int>(u.size());  // 0 at the terminal step
-  detail::set_zero(lx);
-  detail::set_zero(lu);
-  detail::set_zero(lxx);
-  detail::set_zero(lux);
-  detail::set_zero(luu);
+  const detail::QuadraticPart& quadratic =
+      t < problem_->horizon() ? stage_quadratic_ : terminal_quadratic_;
   double total = 0.0;
-  if (cost.smooth() != nullptr) total = cost.smooth()->add_derivatives(t, x, u, lx, lu, lxx, lux, luu);
+  if (quadratic.active()) {
+    // Writes lx, lu and (with `hessians`) its constant Hessian: no zeroing. Without
+    // `hessians` lxx, lux, luu are scratch (StageObjective::gradient) and stay untouched.
+    total = quadratic.evaluate(t, x, u, lx, lu, lxx, lux, luu, hessians);
+  } else {
+    detail::set_zero(lx);
+    detail::set_zero(lu);
+    detail::set_zero(lxx);
+    detail::set_zero(lux);
+    detail::set_zero(luu);
+    if (cost.smooth() != nullptr) {
+      total = cost.smooth()->add_derivatives(t, x, u, lx, lu, lxx, lux, luu);
+    }
+  }
   const int terms = cost.num_max_terms();
-  const double* log_theta = step_log_theta(*duals_, t, terms);
+  // The log-weights of the step's terms, one after another (DualWeights stores them flat).
+  const double* log_theta = duals_->flat().data() + log_theta_offset_[t];
+  if (all_abs_[t]) {
+    // Only |a u_i| terms (an L1 cost on the controls): one tight loop over the step's entries.
+    const detail::TermEntry* e = terms > 0 ? &table_.entry(t, 0) : nullptr;
+    double* lu_data = lu.data();
+    double* luu_data = luu.data();
+    const Eigen::Index diagonal_stride = luu.outerStride() + 1;
+    for (int i = 0; i < terms; ++i, log_theta += 2) {
+      const double a = e[i].a;
+      const int r = e[i].index;
+      const double g = a * u[r];
+      double l1 = 0.0, l2 = 0.0;
+      total += smooth_max2(g, -g, log_theta[0], log_theta[1], eta_, &l1, &l2);
+      lu_data[r] += a * (l1 - l2);
+      if (hessians) luu_data[r * diagonal_stride] += 4.0 * a * a * l1 * l2 / eta_;
+    }
+    return total;
+  }
   for (int i = 0; i < terms; ++i) {
     const detail::TermEntry& e = table_.entry(t, i);
     const int k = e.pieces;
@@ -261,12 +301,11 @@ double SmoothedObjective::evaluate(int t,
     log_theta += k;
     double l1 = 0.0, l2 = 0.0;
     if (e.kind == detail::TermKind::kControlAbs) {
-      // Gradient a (lambda_1 - lambda_2), curvature (1/eta) 4 a^2 lambda_1 lambda_2 (for the
-      // gradient pass too: it is free here).
+      // Gradient a (lambda_1 - lambda_2), curvature (1/eta) 4 a^2 lambda_1 lambda_2.
       const double a = e.a, g = a * u[e.index];
       total += smooth_max2(g, -g, lt[0], lt[1], eta_, &l1, &l2);
       lu[e.index] += a * (l1 - l2);
-      luu(e.index, e.index) += 4.0 * a * a * l1 * l2 / eta_;
+      if (hessians) luu(e.index, e.index) += 4.0 * a * a * l1 * l2 / eta_;
       continue;
     }
     if (e.hinge != detail::HingeKind::kNone) {

@@ -13,7 +13,10 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 #include "tron/ocp/dual_weights.hpp"
+#include "tron/solvers/detail/quadratic_part.hpp"
 #include "tron/solvers/detail/term_table.hpp"
 #include "tron/ocp/problem.hpp"
 #include "tron/solvers/stage_objective.hpp"
@@ -50,6 +53,10 @@ class SmoothedObjective final : public StageObjectiveWithGradient {
 
   const ocp::Problem* problem_;
   detail::TermTable table_;
+  detail::QuadraticPart stage_quadratic_;     // active when the smooth part is a QuadraticCost
+  detail::QuadraticPart terminal_quadratic_;
+  std::vector<Eigen::Index> log_theta_offset_;  // T+1: step t's first log theta in duals.flat()
+  std::vector<char> all_abs_;                   // T+1: step t has only |a u_i| terms
   const ocp::DualWeights* duals_;
   double eta_;
   int n_, m_;
