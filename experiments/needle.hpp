@@ -139,9 +139,19 @@ struct NeedleTask {
   /// budget polishing digits that the task does not report.
   double tron_stationarity_tolerance = 1e-6;
   /// Inner iLQR iterations per dual update at most (the early outer iterations do not need a
-  /// converged inner solve). With tron_eta = 0.2: caps 22-30 take 241-247 inner iterations
-  /// (11 dual updates), 20 takes 268 (15), 35 takes 267.
-  int tron_max_inner_iterations = 25;
+  /// converged inner solve). With DDP from the second dual update and tron_eta = 0.2: cap 20
+  /// takes 51 inner iterations (8 dual updates), 25 takes 55, 30 takes 59, 15 takes 62 (and
+  /// ends at 128.642). With Gauss-Newton throughout (tron_second_order = false): caps 22-30
+  /// take 241-247 (11 dual updates), 20 takes 268 (15).
+  int tron_max_inner_iterations = 20;
+  /// TRON's inner iLQR runs DDP (IlqrOptions::second_order_dynamics, the closed-form
+  /// NeedleModel::add_second_order_analytic) from outer iteration tron_second_order_from on,
+  /// Gauss-Newton before it. Our solver choice, not the paper's (EXPERIMENTS.md fixes eta and
+  /// the iteration budget, not the inner Hessian): Gauss-Newton converges only linearly on this
+  /// task (its large terminal residual makes the dropped curvature large), see
+  /// docs/benchmarks.md, "Needle". Only with analytic_jacobians (autodiff gives none).
+  bool tron_second_order = true;
+  int tron_second_order_from = 2;
   /// The dynamics' Jacobians in closed form (NeedleDynamics); false: by automatic
   /// differentiation of NeedleModel (the same values to rounding, about ten times the work).
   bool analytic_jacobians = true;

@@ -114,6 +114,16 @@ void Ilqr::set_objective(StageObjective& objective) {
   }
 }
 
+void Ilqr::set_second_order_dynamics(bool on) {
+  const ocp::Dynamics& dynamics = problem_->dynamics();
+  if (on && !dynamics.is_linear() && !dynamics.has_second_order()) {
+    throw std::invalid_argument(
+        "Ilqr::set_second_order_dynamics: the problem's dynamics provide no second derivatives "
+        "(Dynamics::has_second_order() is false)");
+  }
+  workspace_->second_order = on && !dynamics.is_linear();
+}
+
 double Ilqr::last_objective() const { return workspace_->last_objective; }
 double Ilqr::regularization() const { return workspace_->mu; }
 void Ilqr::reset_regularization() { workspace_->mu = options_.regularization_initial; }

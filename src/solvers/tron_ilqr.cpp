@@ -37,6 +37,8 @@ std::string TronIlqrOptions::validate() const {
                 "must be finite and >= 0");
   rules.require(time_limit_s > 0.0, "time_limit_s", time_limit_s, "must be > 0");
   rules.require(verbosity >= 0, "verbosity", verbosity, "must be >= 0");
+  rules.require(second_order_from_iteration >= 1, "second_order_from_iteration",
+                second_order_from_iteration, "must be >= 1");
   rules.append(validate_ilqr_options(inner, "TronIlqrOptions::inner."));
   return rules.lines();
 }
@@ -400,6 +402,9 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
         ws.u_previous = u;
         // 1. Minimise the smoothed objective, warm-started (Algorithm 2, line 5).
         ws.smoothed.set_eta(eta);
+        if (options_.inner.second_order_dynamics) {
+          ws.inner.set_second_order_dynamics(outer >= options_.second_order_from_iteration);
+        }
         core::Status inner_status = core::Status::kNotRun;
         const int inner_iterations =
             ws.inner_log != nullptr

@@ -163,6 +163,11 @@ class Ilqr {
   /// Resets the regularisation to options().regularization_initial.
   void reset_regularization();
 
+  /// Switches DDP (IlqrOptions::second_order_dynamics) on or off for the next runs (TRON
+  /// starts its inner solves with Gauss-Newton this way). Throws std::invalid_argument when
+  /// switching it on for dynamics without second derivatives.
+  void set_second_order_dynamics(bool on);
+
   /// Replaces the objective minimised (same problem); not owned.
   void set_objective(StageObjective& objective);
   StageObjective& objective() { return *objective_; }

@@ -76,6 +76,11 @@ struct TronIlqrOptions {
   bool skip_certificates = true;
   /// Wall-time budget in seconds (> 0).
   double time_limit_s = std::numeric_limits<double>::infinity();
+  /// With inner.second_order_dynamics (DDP): the first outer iteration (1-based) whose inner
+  /// solve uses it; the ones before run Gauss-Newton. Far from a solution DDP's curvature is
+  /// often indefinite, and the Levenberg-Marquardt regularisation it then needs makes its
+  /// iterations no better than Gauss-Newton's, at a higher cost (the needle: 2). >= 1.
+  int second_order_from_iteration = 1;
   /// Options of the inner iLQR (gradient_tolerance and max_iterations are replaced by the
   /// schedule above; its log and callback are not used: verbosity 2 above prints its rows).
   IlqrOptions inner;
