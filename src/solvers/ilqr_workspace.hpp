@@ -231,6 +231,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         Qxu_(n_, m_),
         Kt_(n_, m_),
         W_(n_, m_),
+        rollout_probe_(VecX::Zero(n_)),
         probe_u_(m_),
         probe_xx_(n_, n_),
         probe_ux_(m_, n_),
@@ -280,7 +281,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     double J = rollout_derivatives(objective, u, x, &gnorm);
     last_objective = J;
     out.objective = J;
-    if (!std::isfinite(J) || !all_finite(x)) {
+    if (!std::isfinite(J) || !rollout_finite(x)) {
       out.status = core::Status::kNumericalError;
       std::snprintf(out.reason, sizeof(out.reason),
                     "the rollout of the initial controls is not finite");
@@ -378,7 +379,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
                                 !trial_has_derivatives ? Pass::kValue
                                 : hessians_next        ? Pass::kDerivatives
                                                        : Pass::kGradient);
-        if (!std::isfinite(J_trial) || !all_finite(x_trial_)) continue;
+        if (!std::isfinite(J_trial) || !rollout_finite(x_trial_)) continue;
         any_finite = true;
         if (polish) {
           accepted = J_trial <= J + noise;
@@ -505,6 +506,15 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   // x and NaN otherwise; Eigen's allFinite() tests entry by entry).
   static bool all_finite(const Eigen::MatrixXd& M) { return (M.array() * 0.0).sum() == 0.0; }
 
+  // Whether the trajectory x of the last rollout (x0 is finite) is finite: from the probe the
+  // fixed-size linear step accumulates, else by all_finite().
+  bool rollout_finite(const Eigen::MatrixXd& x) const {
+    if constexpr (kFast) {
+      if (linear_) return rollout_probe_.sum() == 0.0;
+    }
+    return all_finite(x);
+  }
+
   // x_out(:, t+1) = F_t(x(:, t), u(:, t)); fixed-size products for linear dynamics.
   void step(const ocp::Dynamics& dynamics, int t, const Eigen::MatrixXd& x, const Eigen::MatrixXd& u,
             Eigen::MatrixXd& x_out) {
@@ -514,6 +524,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         detail::product(A_, xcol(x, t), x_next_fixed_);
         detail::product(B_, ucol(u, t), x_next_fixed_);
         xcol(x_out, t + 1) = x_next_fixed_;
+        rollout_probe_ += x_next_fixed_ * 0.0;
         return;
       }
     }
@@ -588,6 +599,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     const Clock::time_point start = Clock::now();
     const ocp::Dynamics& dynamics = problem_.dynamics();
     x.col(0) = problem_.x0();
+    rollout_probe_.setZero();
     double J = 0.0;
     for (int t = 0; t < T_; ++t) {
       J += evaluate_step(objective, Pass::kDerivatives, d_, t, x, u);
@@ -635,7 +647,11 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       gnorm = std::max(gnorm, bounds ? projected_norm(u_linearized_->col(t))
                                      : grad_u_.cwiseAbs().maxCoeff());
       p_next_ = d.lx[t];
-      detail::transposed_product(d.fx[t], p_, p_next_);
+      if (linear_) {
+        detail::product(At_, p_, p_next_);  // A' stored: packets instead of dot products
+      } else {
+        detail::transposed_product(d.fx[t], p_, p_next_);
+      }
       p_.swap(p_next_);
     }
     double probe = probe_u_.sum();
@@ -890,6 +906,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
                        Pass pass = Pass::kValue) {
     const ocp::Dynamics& dynamics = problem_.dynamics();
     x_trial_.col(0) = problem_.x0();
+    rollout_probe_.setZero();
     double J = 0.0;
     for (int t = 0; t < T_; ++t) {
       dx_ = xcol(x_trial_, t) - xcol(x, t);
@@ -1023,6 +1040,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   MatUX Bt_;        // B'
   MatXU Qxu_, Kt_;  // Qux', K'
   MatXU W_;         // K'Quu + Qux' (the backward pass's general value update)
+  VecX rollout_probe_;  // sum of x_t * 0 over the last rollout (fixed-size linear steps)
   VecU probe_u_;    // finiteness probes of adjoint_fixed()
   MatXX probe_xx_;
   MatUX probe_ux_;
