@@ -730,6 +730,11 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       detail::transposed_product<Part::kLower>(B, VxxFu_, Quu_);
       // Here Qxx_ (lower triangle), Qxu_ = Qux' and Quu_ (lower triangle) are complete: terms
       // of the Q-function that do not come from lx, lxx, ..., A and B are added at this point.
+      if (second_order) {
+        Qux_ = Qxu_.transpose();
+        add_dynamics_curvature(t);
+        Qxu_ = Qux_.transpose();
+      }
       detail::mirror_lower(Quu_);
       if (!gains_fixed(t, mu_value, rcond)) return false;
       const VecU& k = k_[t];

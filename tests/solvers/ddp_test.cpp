@@ -153,7 +153,8 @@ TEST(DdpModel, SecondOrderTermMatchesDifferencesOfTheJacobians) {
   }
 }
 
-// Fixed-size (n 3, m 2) and runtime-size (n 5) solver code.
+// Fixed-size (n 3, m 2; n 4, m 2: the packet kernels of the backward pass) and runtime-size
+// (n 5) solver code.
 class DdpVersusGaussNewton : public ::testing::TestWithParam<int> {};
 
 TEST_P(DdpVersusGaussNewton, SameStationaryPointInFewerIterations) {
@@ -202,7 +203,7 @@ TEST_P(DdpVersusGaussNewton, SameStationaryPointInFewerIterations) {
   EXPECT_GE(quadratic_steps, 2);
 }
 
-INSTANTIATE_TEST_SUITE_P(Sizes, DdpVersusGaussNewton, ::testing::Values(0, 2));
+INSTANTIATE_TEST_SUITE_P(Sizes, DdpVersusGaussNewton, ::testing::Values(0, 1, 2));
 
 // From a start where the costates are large and the curvature indefinite, every accepted DDP
 // step still decreases the objective (the line search rejects the others; Levenberg-Marquardt
