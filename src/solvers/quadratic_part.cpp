@@ -4,6 +4,8 @@
 // detail/quadratic_part.hpp.
 #include "tron/solvers/detail/quadratic_part.hpp"
 
+#include <cstring>
+
 #include "tron/core/assert.hpp"
 
 namespace tron::solvers::detail {
@@ -56,13 +58,11 @@ inline double form(const Eigen::MatrixXd& M,
   return v;
 }
 
-// a = b for same-sized blocks behind Refs (contiguous in the usual case).
+// to = from for same-sized blocks behind Refs: one memcpy when contiguous (the usual case).
 inline void copy(const Eigen::MatrixXd& from, Eigen::Ref<Eigen::MatrixXd> to) {
   if (to.size() == 0) return;
   if (to.outerStride() == to.rows()) {
-    const double* src = from.data();
-    double* dst = to.data();
-    for (Eigen::Index i = 0; i < from.size(); ++i) dst[i] = src[i];
+    std::memcpy(to.data(), from.data(), sizeof(double) * static_cast<std::size_t>(from.size()));
   } else {
     to = from;
   }
