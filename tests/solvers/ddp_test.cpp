@@ -153,8 +153,7 @@ TEST(DdpModel, SecondOrderTermMatchesDifferencesOfTheJacobians) {
   }
 }
 
-// Fixed-size (n 3, m 2; n 4, m 2: the packet kernels of the backward pass) and runtime-size
-// (n 5) solver code.
+// The solver code for fixed odd (n 3, m 2) and even (n 4) sizes, and runtime sizes (n 5).
 class DdpVersusGaussNewton : public ::testing::TestWithParam<int> {};
 
 TEST_P(DdpVersusGaussNewton, SameStationaryPointInFewerIterations) {
