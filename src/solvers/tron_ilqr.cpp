@@ -31,6 +31,8 @@ std::string TronIlqrOptions::validate() const {
   detail::require_initial_theta(rules, initial_theta);
   detail::require_inner_schedule(rules, inner_tolerance_initial, inner_tolerance_decrease,
                                  inner_tolerance_min, max_inner_iterations);
+  rules.require(detail::finite_nonnegative(inner_tolerance_eta_ratio),
+                "inner_tolerance_eta_ratio", inner_tolerance_eta_ratio, "must be finite and >= 0");
   rules.require(detail::finite_nonnegative(stationarity_tolerance), "stationarity_tolerance",
                 stationarity_tolerance, "must be finite and >= 0");
   rules.require(detail::finite_nonnegative(gap_tolerance), "gap_tolerance", gap_tolerance,
@@ -362,6 +364,10 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
   // eta and the tolerances are in units of the cost scale sigma (tron_cost_scale()).
   double eta_unit = options_.eta_initial;
   double eps_unit = options_.inner_tolerance_initial;
+  if (options_.inner_tolerance_eta_ratio > 0.0) {
+    eps_unit = std::max(options_.inner_tolerance_min,
+                        std::min(eps_unit, options_.inner_tolerance_eta_ratio * eta_unit));
+  }
   double sigma = tron_cost_scale(options_, J);
   double eta = sigma * eta_unit;
   double last_gradient = kNaN;

@@ -39,7 +39,8 @@ TEST(TronIlqrOptions, EachBrokenRuleIsNamed) {
       {"initial_theta.size()", [](TronIlqrOptions& o) { o.initial_theta = Eigen::VectorXd::Ones(1); }},
       {"inner_tolerance_initial", [](TronIlqrOptions& o) { o.inner_tolerance_initial = -1.0; o.inner_tolerance_min = -2.0; }},
       {"inner_tolerance_decrease", [](TronIlqrOptions& o) { o.inner_tolerance_decrease = 0.0; }},
-      {"inner_tolerance_min", [](TronIlqrOptions& o) { o.inner_tolerance_min = 1.0; }},
+      {"inner_tolerance_min", [](TronIlqrOptions& o) { o.inner_tolerance_min = 2.0 * o.inner_tolerance_initial; }},
+      {"inner_tolerance_eta_ratio", [](TronIlqrOptions& o) { o.inner_tolerance_eta_ratio = -1.0; }},
       {"max_inner_iterations", [](TronIlqrOptions& o) { o.max_inner_iterations = 0; }},
       {"stationarity_tolerance", [](TronIlqrOptions& o) { o.stationarity_tolerance = -1.0; }},
       {"gap_tolerance", [](TronIlqrOptions& o) { o.gap_tolerance = std::nan(""); }},
@@ -88,7 +89,12 @@ TEST(TronIlqr, DefaultsCertifyTheOptimumOfRandomConvexProblems) {
       for (const auto& row : r.history) EXPECT_LE(row.lower_bound, truth.upper + 1e-12 * scale);
       // Result contents.
       EXPECT_EQ(r.history.size(), static_cast<std::size_t>(r.iterations) + 1);
-      EXPECT_GE(r.inner_iterations, r.iterations);
+      // Every inner iteration is in some row (an outer iteration may need none: its warm start
+      // can already meet a loose inner tolerance).
+      int inner_in_rows = 0;
+      for (const auto& row : r.history) inner_in_rows += row.inner_iterations;
+      EXPECT_EQ(inner_in_rows, r.inner_iterations);
+      EXPECT_GE(r.inner_iterations, 1);
       EXPECT_EQ(r.duals.flat().size(), ocp::DualWeights(problem).flat().size());
       EXPECT_NEAR(r.objective, problem.objective(r.u), 1e-12 * scale);  // an independent rollout
     }
