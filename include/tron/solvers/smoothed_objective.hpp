@@ -5,11 +5,18 @@
 // with gradient grad f + sum_i sum_j lambda_ij grad g_ij and the exact Hessian
 // hess f + sum_ij lambda_ij hess g_ij + (1/eta) sum_ij lambda_ij (grad g_ij - gbar_i)(...)^T,
 // lambda_i = softmax(log theta_i + g_i / eta) (core/smoothing.hpp).
+// Terms |a u_i| and hinges max(0, h) (ocp::disc_hinge, affine hinges such as ocp::hinge) are
+// evaluated in place from data cached at construction (detail::TermTable); in a two-piece
+// term a piece whose relative weight is below exp(-708) is treated as weight 0 (no exp, no
+// derivatives), which is exact to rounding (see kNegligibleGap in the source).
 #pragma once
 
 #include <Eigen/Core>
 
+#include <vector>
+
 #include "tron/ocp/dual_weights.hpp"
+#include "tron/solvers/detail/quadratic_part.hpp"
 #include "tron/solvers/detail/term_table.hpp"
 #include "tron/ocp/problem.hpp"
 #include "tron/solvers/stage_objective.hpp"
@@ -46,6 +53,10 @@ class SmoothedObjective final : public StageObjectiveWithGradient {
 
   const ocp::Problem* problem_;
   detail::TermTable table_;
+  detail::QuadraticPart stage_quadratic_;     // active when the smooth part is a QuadraticCost
+  detail::QuadraticPart terminal_quadratic_;
+  std::vector<Eigen::Index> log_theta_offset_;  // T+1: step t's first log theta in duals.flat()
+  std::vector<char> all_abs_;                   // T+1: step t has only |a u_i| terms
   const ocp::DualWeights* duals_;
   double eta_;
   int n_, m_;
