@@ -364,7 +364,9 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
   // eta and the tolerances are in units of the cost scale sigma (tron_cost_scale()).
   double eta_unit = options_.eta_initial;
   double eps_unit = options_.inner_tolerance_initial;
-  if (options_.inner_tolerance_eta_ratio > 0.0) {
+  // The cap applies at a fixed eta (every inner problem as stiff as the first); a decreasing
+  // schedule's own start is kept.
+  if (options_.inner_tolerance_eta_ratio > 0.0 && options_.eta_decrease == 1.0) {
     eps_unit = std::max(options_.inner_tolerance_min,
                         std::min(eps_unit, options_.inner_tolerance_eta_ratio * eta_unit));
   }
