@@ -672,6 +672,8 @@ solvers::TronIlqrOptions NeedleTask::tron_options() const {
   options.initial_theta = Eigen::Vector2d(0.55, 0.45);
   options.stationarity_tolerance = tron_stationarity_tolerance;
   options.max_inner_iterations = tron_max_inner_iterations;
+  options.inner_tolerance_initial = tron_inner_tolerance;
+  options.inner_tolerance_decrease = tron_inner_tolerance_decrease;
   // DDP needs the closed-form second derivatives (NeedleDynamics).
   options.inner.second_order_dynamics = tron_second_order && analytic_jacobians;
   options.second_order_from_iteration = tron_second_order_from;

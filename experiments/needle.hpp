@@ -134,6 +134,13 @@ struct NeedleTask {
   /// zeros (docs/experiments.md).
   double tron_eta_decrease = 0.7;
   double tron_eta_min = 1e-6;
+  /// Inner tolerance schedule: tron_inner_tolerance at the first dual update, times
+  /// tron_inner_tolerance_decrease per update. The needle keeps tight early inner solves (1e-3
+  /// halved) rather than the library's loose default start (30): with eta starting at 0.2 the
+  /// first smoothed problem is already stiff, and a loose start took 26 dual updates instead of 11
+  /// with Gauss-Newton.
+  double tron_inner_tolerance = 1e-3;
+  double tron_inner_tolerance_decrease = 0.5;
   /// TRON stops when its stationarity measure is below this: the spin rates' zeros are exact
   /// and the objective settled to 1e-9 relative by then; the default 1e-9 spends most of the
   /// budget polishing digits that the task does not report.

@@ -215,6 +215,7 @@ OptionTable<solvers::TronIlqrOptions> tron_fields(SolveExtras* extras) {
   table.insert(table.end(), {
       double_field("stationarity_tolerance", &O::stationarity_tolerance),
       double_field("gap_tolerance", &O::gap_tolerance),
+      double_field("inner_tolerance_eta_ratio", &O::inner_tolerance_eta_ratio),
       bool_field("certify", &O::certify),
       double_field("time_limit_s", &O::time_limit_s),
       inner_field<O>("tron"),

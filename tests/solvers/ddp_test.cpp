@@ -276,12 +276,18 @@ TEST(Ddp, TronPassesTheOptionToItsInnerSolver) {
   ASSERT_EQ(dd.status, core::Status::kConverged) << dd.message;
   EXPECT_NEAR(dd.objective, gn.objective, 1e-6 * std::abs(gn.objective));
   EXPECT_LT(dd.inner_iterations, gn.inner_iterations);
-  // Gauss-Newton for the first dual update, DDP from the second: the same answer.
+  // Gauss-Newton for the first dual update, DDP from the second: the same answer, and the
+  // first outer iteration is exactly Gauss-Newton's (same inner count and objective).
   o.second_order_from_iteration = 2;
   const TrajectoryResult late = TronIlqr(problem, o).solve(start_controls());
   ASSERT_EQ(late.status, core::Status::kConverged) << late.message;
   EXPECT_NEAR(late.objective, gn.objective, 1e-6 * std::abs(gn.objective));
-  EXPECT_LT(late.inner_iterations, gn.inner_iterations);
+  ASSERT_GE(late.history.size(), 2u);
+  ASSERT_GE(gn.history.size(), 2u);
+  ASSERT_GE(dd.history.size(), 2u);
+  EXPECT_EQ(late.history[1].inner_iterations, gn.history[1].inner_iterations);
+  EXPECT_EQ(late.history[1].objective, gn.history[1].objective);
+  EXPECT_NE(dd.history[1].objective, gn.history[1].objective);
   o.second_order_from_iteration = 0;
   EXPECT_NE(o.validate().find("second_order_from_iteration"), std::string::npos);
 }

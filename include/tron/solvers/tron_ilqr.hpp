@@ -59,11 +59,10 @@ struct TronIlqrOptions {
   double inner_tolerance_initial = 30.0;
   double inner_tolerance_decrease = 0.5;
   double inner_tolerance_min = 1e-10;
-  /// The first inner tolerance is at most this times eta_initial (finite, >= 0; 0: no cap):
-  /// a loose inner solve suits a smooth first problem, not a stiff one, so with a small
-  /// eta_initial (a fixed eta = 0.1, say) the schedule starts at 0.3 eta_initial instead
-  /// (never below inner_tolerance_min). The default schedule (eta 100, tolerance 30) is not
-  /// capped.
+  /// At a fixed eta (eta_decrease = 1) the first inner tolerance is at most this times
+  /// eta_initial (finite, >= 0; 0: no cap): a loose inner solve suits a smooth first problem,
+  /// not a stiff one, so a fixed eta = 0.1, say, starts the schedule at 0.3 eta_initial instead
+  /// (never below inner_tolerance_min). A decreasing eta schedule is never capped.
   double inner_tolerance_eta_ratio = 0.3;
   /// Maximum inner iLQR iterations per outer iteration. >= 1.
   int max_inner_iterations = 50;
