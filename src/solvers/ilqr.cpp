@@ -67,17 +67,21 @@ std::unique_ptr<IlqrWorkspace> make_ilqr_workspace(const ocp::Problem& problem,
 }
 
 namespace {
-std::unique_ptr<IlqrWorkspace> make_workspace(const ocp::Problem& problem,
-                                              const IlqrOptions& options) {
-  const ocp::Dynamics& dynamics = problem.dynamics();
-  if (options.second_order_dynamics && !dynamics.is_linear() && !dynamics.has_second_order()) {
+// Whether the backward pass adds the dynamics' curvature (DDP): refused when asked for on
+// dynamics without second derivatives; linear dynamics have no curvature to add.
+bool use_second_order(const ocp::Dynamics& dynamics, bool requested) {
+  if (requested && !dynamics.is_linear() && !dynamics.has_second_order()) {
     throw std::invalid_argument(
         "IlqrOptions::second_order_dynamics is true but the problem's dynamics provide no second "
         "derivatives (Dynamics::has_second_order() is false)");
   }
+  return requested && !dynamics.is_linear();
+}
+
+std::unique_ptr<IlqrWorkspace> make_workspace(const ocp::Problem& problem,
+                                              const IlqrOptions& options) {
   std::unique_ptr<IlqrWorkspace> workspace = make_ilqr_workspace(problem, options);
-  // Linear dynamics have no curvature to add.
-  workspace->second_order = options.second_order_dynamics && !dynamics.is_linear();
+  workspace->second_order = use_second_order(problem.dynamics(), options.second_order_dynamics);
   return workspace;
 }
 }  // namespace
@@ -115,13 +119,7 @@ void Ilqr::set_objective(StageObjective& objective) {
 }
 
 void Ilqr::set_second_order_dynamics(bool on) {
-  const ocp::Dynamics& dynamics = problem_->dynamics();
-  if (on && !dynamics.is_linear() && !dynamics.has_second_order()) {
-    throw std::invalid_argument(
-        "Ilqr::set_second_order_dynamics: the problem's dynamics provide no second derivatives "
-        "(Dynamics::has_second_order() is false)");
-  }
-  workspace_->second_order = on && !dynamics.is_linear();
+  workspace_->second_order = use_second_order(problem_->dynamics(), on);
 }
 
 double Ilqr::last_objective() const { return workspace_->last_objective; }
