@@ -93,12 +93,14 @@ class IlqrWorkspace {
 /// Consecutive steps with a relative decrease below tolerance before iLQR stops (kConverged).
 inline constexpr int kStallLimit = 3;
 
-/// The inverse of a small symmetric matrix H (N fixed; its lower triangle is read) through its
-/// Cholesky factor H = L L', unrolled: inv = L^-T L^-1. False, as Eigen::LLT, when a pivot is
+/// The inverse of a small symmetric matrix H + shift I (N fixed; the lower triangle of H is
+/// read), or its negative with Negate, through its Cholesky factor L L', unrolled:
+/// inv = L^-T L^-1. False, as Eigen::LLT, when a pivot is
 /// not positive; else *pivot_min and *pivot_max are the smallest and largest diagonal entries
 /// of L. About a third of the instructions of Eigen's LLT followed by its cofactor inverse.
-template <int N>
+template <int N, bool Negate = false>
 bool small_spd_inverse(const Eigen::Matrix<double, N, N>& H,
+                       double shift,
                        Eigen::Matrix<double, N, N>& inv,
                        double* pivot_min,
                        double* pivot_max) {
@@ -107,7 +109,7 @@ bool small_spd_inverse(const Eigen::Matrix<double, N, N>& H,
   double dinv[N];
   double lmin = std::numeric_limits<double>::infinity(), lmax = 0.0;
   for (int j = 0; j < N; ++j) {
-    double s = H(j, j);
+    double s = H(j, j) + shift;
     for (int k = 0; k < j; ++k) s -= L[j][k] * L[j][k];
     if (s <= 0.0) return false;  // as Eigen::LLT (a NaN pivot passes and propagates)
     const double l = std::sqrt(s);
@@ -134,6 +136,7 @@ bool small_spd_inverse(const Eigen::Matrix<double, N, N>& H,
     for (int i = j; i < N; ++i) {
       double v = 0.0;
       for (int k = i; k < N; ++k) v += M[k][i] * M[k][j];
+      if (Negate) v = -v;
       inv(i, j) = v;
       inv(j, i) = v;
     }
@@ -197,6 +200,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         d_trial_(T_, n_, m_),
         k_(T_, VecU::Zero(m_)),
         K_(T_, MatUX::Zero(m_, n_)),
+        Kt_steps_(kFast ? T_ : 0, MatXU::Zero(n_, m_)),
         x_trial_(n_, T_ + 1),
         u_trial_(m_, T_),
         x_next_(n_),
@@ -222,6 +226,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         p_next_(n_),
         grad_u_(m_),
         dx_(n_),
+        u_step_(m_),
         x_next_fixed_(n_),
         llt_(m_),
         A_(n_, n_),
@@ -701,7 +706,8 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   // The backward pass for fixed sizes. Per step: Vxx A and Vxx B once each, then
   // Qxx = lxx + A'(Vxx A) on its lower triangle, Qxu = Qux' = lux' + A'(Vxx B) (column-major,
   // so that it vectorises), Quu = luu + B'(Vxx B) on its lower triangle; the gains from the
-  // inverse of Quu + mu I, and the value update on the lower triangle of Vxx, mirrored.
+  // inverse of Quu + mu I, and the value update on the lower triangle of Vxx, mirrored. Sums
+  // start from their first term where it is stored (lx, lxx, Qx, Qxx, ...) instead of a copy.
   bool backward_fixed(double mu_value, double rcond) {
     using detail::Combine;
     using detail::Part;
@@ -718,41 +724,34 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       // Vxx_ (full, symmetric) and Vx_ are the value function's derivatives at t + 1.
       detail::product<Part::kFull, Combine::kAssign>(Vxx_, A, VxxFx_);
       detail::product<Part::kFull, Combine::kAssign>(Vxx_, B, VxxFu_);
-      Qx_ = d_.lx[t];
-      detail::transposed_product(A, Vx_, Qx_);
-      Qu_ = d_.lu[t];
-      detail::transposed_product(B, Vx_, Qu_);
-      Qxx_ = d_.lxx[t];
-      detail::product<Part::kLower>(At_, VxxFx_, Qxx_);
+      detail::product_plus(d_.lx[t], At_, Vx_, Qx_);  // A' stored: packets, no dot products
+      detail::transposed_product_plus(d_.lu[t], B, Vx_, Qu_);
+      detail::product_plus<Part::kLower>(d_.lxx[t], At_, VxxFx_, Qxx_);
       Qxu_ = d_.lux[t].transpose();
       detail::product(At_, VxxFu_, Qxu_);
-      Quu_ = d_.luu[t];
-      detail::transposed_product<Part::kLower>(B, VxxFu_, Quu_);
+      detail::transposed_product_plus<Part::kLower>(d_.luu[t], B, VxxFu_, Quu_);
       // Here Qxx_ (lower triangle), Qxu_ = Qux' and Quu_ (lower triangle) are complete: terms
       // of the Q-function that do not come from lx, lxx, ..., A and B are added at this point.
       if (second_order) add_dynamics_curvature_transposed(t);
       detail::mirror_lower(Quu_);
       if (!gains_fixed(t, mu_value, rcond)) return false;
       const VecU& k = k_[t];
-      const MatUX& K = K_[t];
+      const MatXU& Kt = Kt_steps_[t];  // K'
       Quu_k_.noalias() = Quu_ * k;
       dV1_ += k.dot(Qu_);
       dV2_ += 0.5 * k.dot(Quu_k_);
-      Vx_ = Qx_;
-      Vxx_ = Qxx_;
       if (gains_minimise_) {
         // K = -Quu^-1 Qux, k = -Quu^-1 Qu: Vx = Qx + Qux'k, Vxx = Qxx + Qux'K.
-        detail::product(Qxu_, k, Vx_);
-        detail::product<Part::kLower>(Qxu_, K, Vxx_);
+        detail::product_plus(Qx_, Qxu_, k, Vx_);
+        detail::product_plus<Part::kLower, Side::kTransposed>(Qxx_, Qxu_, Kt, Vxx_);
       } else {
         // Vx += K'(Quu k + Qu) + Qux'k, Vxx += (K'Quu + Qux')K + K'Qux.
         Quu_k_ += Qu_;
-        detail::product(Kt_, Quu_k_, Vx_);
+        detail::product_plus(Qx_, Kt, Quu_k_, Vx_);
         detail::product(Qxu_, k, Vx_);
-        W_ = Qxu_;
-        detail::product(Kt_, Quu_, W_);
-        detail::product<Part::kLower>(W_, K, Vxx_);
-        detail::product<Part::kLower, Combine::kAdd, Side::kTransposed>(Kt_, Qxu_, Vxx_);
+        detail::product_plus(Qxu_, Kt, Quu_, W_);
+        detail::product_plus<Part::kLower, Side::kTransposed>(Qxx_, W_, Kt, Vxx_);
+        detail::product<Part::kLower, Combine::kAdd, Side::kTransposed>(Kt, Qxu_, Vxx_);
       }
       detail::mirror_lower(Vxx_);
       if (!std::isfinite(dV1_)) return false;
@@ -760,29 +759,32 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     return true;
   }
 
-  // gains() for the fixed sizes (Qxu_ instead of Qux_; Kt_ = K_[t]' is set too).
+  // gains() for the fixed sizes from Qxu_ instead of Qux_: k_[t] and Kt_steps_[t] = K_t' (the
+  // layout of the backward pass's products and the forward pass's dot products; K_[t] is set
+  // only by box_gains).
   bool gains_fixed(int t, double mu_value, double rcond) {
-    Quu_reg_ = Quu_;
-    Quu_reg_.diagonal().array() += mu_value;
     if (problem_.has_control_bounds()) box_k_.setZero();  // as in gains()
     VecU& k = k_[t];
-    MatUX& K = K_[t];
+    MatXU& Kt = Kt_steps_[t];
     double pivot_min = 0.0, pivot_max = 0.0;
-    if (!small_spd_inverse<Nu>(Quu_reg_, Quu_inv_, &pivot_min, &pivot_max)) return false;
+    // Quu_inv_ = -(Quu + mu I)^-1.
+    if (!small_spd_inverse<Nu, true>(Quu_, mu_value, Quu_inv_, &pivot_min, &pivot_max)) {
+      return false;
+    }
     if (rcond > 0.0) {
       const double ratio = pivot_min / pivot_max;
       if (!(ratio * ratio > rcond)) return false;
     }
-    Quu_inv_ = -Quu_inv_;
     k.noalias() = Quu_inv_ * Qu_;
     // K' = -Qux'(Quu + mu I)^-1 (the inverse is symmetric).
-    detail::product<detail::Part::kFull, detail::Combine::kAssign>(Qxu_, Quu_inv_, Kt_);
-    K = Kt_.transpose();
+    detail::product<detail::Part::kFull, detail::Combine::kAssign>(Qxu_, Quu_inv_, Kt);
     if (problem_.has_control_bounds() && !inside_box(t)) {
       gains_minimise_ = false;
+      Quu_reg_ = Quu_;
+      Quu_reg_.diagonal().array() += mu_value;
       Qux_ = Qxu_.transpose();
       if (!box_gains(t)) return false;
-      Kt_ = K.transpose();
+      Kt = K_[t].transpose();
       return true;
     }
     gains_minimise_ = mu_value == 0.0;
@@ -874,7 +876,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       // Explicit inverse of the small Quu from its unrolled Cholesky factor: much cheaper than
       // Eigen's LLT and blocked triangular solves for a matrix right-hand side.
       double pivot_min = 0.0, pivot_max = 0.0;
-      if (!small_spd_inverse<Nu>(Quu_reg_, Quu_inv_, &pivot_min, &pivot_max)) return false;
+      if (!small_spd_inverse<Nu>(Quu_reg_, 0.0, Quu_inv_, &pivot_min, &pivot_max)) return false;
       if (rcond > 0.0) {
         const double ratio = pivot_min / pivot_max;
         if (!(ratio * ratio > rcond)) return false;
@@ -916,10 +918,20 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     for (int t = 0; t < T_; ++t) {
       dx_ = xcol(x_trial_, t) - xcol(x, t);
       Eigen::Map<VecU> u_t = ucol(u_trial_, t);
-      u_t = ucol(u, t) + alpha * k_[t];
-      u_t.noalias() += K_[t] * dx_;
-      if (problem_.has_control_bounds()) {
-        u_t = u_t.cwiseMax(problem_.control_min()).cwiseMin(problem_.control_max());
+      if constexpr (kFast) {
+        // K dx as dot products of the columns of K' with dx (packets of dx).
+        u_step_ = ucol(u, t) + alpha * k_[t];
+        detail::transposed_product(Kt_steps_[t], dx_, u_step_);
+        if (problem_.has_control_bounds()) {
+          u_step_ = u_step_.cwiseMax(problem_.control_min()).cwiseMin(problem_.control_max());
+        }
+        u_t = u_step_;
+      } else {
+        u_t = ucol(u, t) + alpha * k_[t];
+        u_t.noalias() += K_[t] * dx_;
+        if (problem_.has_control_bounds()) {
+          u_t = u_t.cwiseMax(problem_.control_min()).cwiseMin(problem_.control_max());
+        }
       }
       J += evaluate_step(objective, pass, d_trial_, t, x_trial_, u_trial_);
       step(dynamics, t, x_trial_, u_trial_, x_trial_);
@@ -1016,7 +1028,8 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   Derivatives d_;        // at the current iterate
   Derivatives d_trial_;  // at the full-step trial point (taken over when it is accepted)
   std::vector<VecU> k_;
-  std::vector<MatUX> K_;
+  std::vector<MatUX> K_;       // the general code's gains (fixed sizes: box_gains only)
+  std::vector<MatXU> Kt_steps_;  // K_t' (fixed sizes, kFast)
   Eigen::MatrixXd x_trial_, u_trial_;
   Eigen::VectorXd x_next_;
   Eigen::VectorXd no_u_, no_lu_;
@@ -1036,6 +1049,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   VecX p_, p_next_;
   VecU grad_u_;
   VecX dx_;
+  VecU u_step_;  // the trial control of a step (fixed sizes)
   VecX x_next_fixed_;
   Eigen::LLT<MatUU> llt_;
   MatXX A_;

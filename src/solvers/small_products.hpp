@@ -42,15 +42,16 @@ inline bool packet_aligned(const M& m) {
 #if TRON_SMALL_PRODUCTS_SSE2
 namespace sse2 {
 
-// Column J of C (N rows, packets from row J0) combined with L(:, :) R(:, J).
+// Column J of C (N rows, packets from row J0) = C0(:, J) (kAdd; c0 may be c) or 0 (kAssign)
+// plus L(:, :) R(:, J).
 template <int N, int K, int J, Part P, Combine C, Side S, int KR>
-inline void product_column(const double* l, const double* r, double* c) {
+inline void product_column(const double* l, const double* r, const double* c0, double* c) {
   constexpr int p0 = P == Part::kLower ? J / 2 : 0;
   constexpr int np = N / 2;
   __m128d acc[np];
 #pragma GCC unroll 8
   for (int p = p0; p < np; ++p) {
-    acc[p] = C == Combine::kAdd ? _mm_load_pd(c + N * J + 2 * p) : _mm_setzero_pd();
+    acc[p] = C == Combine::kAdd ? _mm_load_pd(c0 + N * J + 2 * p) : _mm_setzero_pd();
   }
 #pragma GCC unroll 8
   for (int k = 0; k < K; ++k) {
@@ -69,14 +70,16 @@ inline void product_column(const double* l, const double* r, double* c) {
 template <int N, int K, Part P, Combine C, Side S, int KR, int... J>
 inline void product_columns(const double* l,
                             const double* r,
+                            const double* c0,
                             double* c,
                             std::integer_sequence<int, J...>) {
-  (product_column<N, K, J, P, C, S, KR>(l, r, c), ...);
+  (product_column<N, K, J, P, C, S, KR>(l, r, c0, c), ...);
 }
 
-// Entry (I, J) of C combined with L(:, I)' R(:, J) (columns of N rows).
+// Entry (I, J) of C = C0(I, J) (kAdd; c0 may be c) or 0 (kAssign) plus L(:, I)' R(:, J)
+// (columns of N rows).
 template <int N, int KC, int I, int J, Combine C>
-inline void dot_entry(const double* l, const double* r, double* c) {
+inline void dot_entry(const double* l, const double* r, const double* c0, double* c) {
   __m128d acc = _mm_mul_pd(_mm_load_pd(l + N * I), _mm_load_pd(r + N * J));
 #pragma GCC unroll 8
   for (int p = 1; p < N / 2; ++p) {
@@ -84,49 +87,57 @@ inline void dot_entry(const double* l, const double* r, double* c) {
   }
   const double v = _mm_cvtsd_f64(_mm_add_sd(acc, _mm_unpackhi_pd(acc, acc)));
   if (C == Combine::kAdd) {
-    c[I + KC * J] += v;
+    c[I + KC * J] = c0[I + KC * J] + v;
   } else {
     c[I + KC * J] = v;
   }
 }
 
 template <int N, int KC, int M, Part P, Combine C, int... E>
-inline void dot_entries(const double* l, const double* r, double* c, std::integer_sequence<int, E...>) {
+inline void dot_entries(const double* l,
+                        const double* r,
+                        const double* c0,
+                        double* c,
+                        std::integer_sequence<int, E...>) {
   // Entry E = I + KC * J; in the lower part only I >= J.
-  ((P == Part::kFull || E % KC >= E / KC ? dot_entry<N, KC, E % KC, E / KC, C>(l, r, c) : void()),
+  ((P == Part::kFull || E % KC >= E / KC ? dot_entry<N, KC, E % KC, E / KC, C>(l, r, c0, c)
+                                         : void()),
    ...);
 }
 
 }  // namespace sse2
 #endif
 
-/// C (N x M) = or += L (N x K) times R (K x M), or times R' with R (M x K) when S is
-/// kTransposed; with Part::kLower (N == M) only the entries described at Part are written.
-/// Every argument is a fixed-size column-major Eigen matrix (or column vector); C must not
-/// alias L or R.
-template <Part P = Part::kFull, Combine C = Combine::kAdd, Side S = Side::kPlain, class ML,
-          class MR, class MC>
-inline void product(const ML& L, const MR& R, MC& out) {
+namespace impl {
+
+// C = C0 + L R or L R' (kAdd) or C = L R or L R' (kAssign; C0 unused) on the part P.
+template <Part P, Combine C, Side S, class M0, class ML, class MR, class MC>
+inline void product(const M0& C0, const ML& L, const MR& R, MC& out) {
   constexpr int N = ML::RowsAtCompileTime, K = ML::ColsAtCompileTime;
   constexpr int M = MC::ColsAtCompileTime;
   static_assert(N > 0 && K > 0 && M > 0, "fixed sizes only");
   static_assert(MC::RowsAtCompileTime == N, "C has the rows of L");
+  static_assert(M0::RowsAtCompileTime == N && M0::ColsAtCompileTime == M, "C0 has C's shape");
   static_assert(S == Side::kPlain ? (MR::RowsAtCompileTime == K && MR::ColsAtCompileTime == M)
                                   : (MR::RowsAtCompileTime == M && MR::ColsAtCompileTime == K),
                 "R does not match L and C");
   static_assert(P == Part::kFull || N == M, "the lower part needs a square C");
   static_assert(!ML::IsRowMajor || K == 1, "column-major L");
   static_assert(!MC::IsRowMajor || M == 1, "column-major C");
+  static_assert(!M0::IsRowMajor || M == 1, "column-major C0");
   static_assert(!MR::IsRowMajor || MR::RowsAtCompileTime == 1 || MR::ColsAtCompileTime == 1,
                 "column-major R");
 #if TRON_SMALL_PRODUCTS_SSE2
   if constexpr (N % 2 == 0) {
-    TRON_ASSERT(packet_aligned(L) && packet_aligned(out));
-    sse2::product_columns<N, K, P, C, S, M>(L.data(), R.data(), out.data(),
+    TRON_ASSERT(packet_aligned(L) && packet_aligned(out) && packet_aligned(C0));
+    sse2::product_columns<N, K, P, C, S, M>(L.data(), R.data(), C0.data(), out.data(),
                                             std::make_integer_sequence<int, M>());
     return;
   }
 #endif
+  if constexpr (C == Combine::kAdd) {
+    if (static_cast<const void*>(C0.data()) != static_cast<const void*>(out.data())) out = C0;
+  }
   if constexpr (S == Side::kPlain) {
     if constexpr (C == Combine::kAdd) {
       out.noalias() += L * R;
@@ -142,32 +153,68 @@ inline void product(const ML& L, const MR& R, MC& out) {
   }
 }
 
-/// C (K x M) = or += L' R with L (N x K) and R (N x M): dot products of columns. With
-/// Part::kLower (K == M) only the entries on and below the diagonal are written.
-template <Part P = Part::kFull, Combine C = Combine::kAdd, class ML, class MR, class MC>
-inline void transposed_product(const ML& L, const MR& R, MC& out) {
+// C = C0 + L'R (kAdd) or C = L'R (kAssign; C0 unused) on the part P.
+template <Part P, Combine C, class M0, class ML, class MR, class MC>
+inline void transposed_product(const M0& C0, const ML& L, const MR& R, MC& out) {
   constexpr int N = ML::RowsAtCompileTime, K = ML::ColsAtCompileTime;
   constexpr int M = MR::ColsAtCompileTime;
   static_assert(N > 0 && K > 0 && M > 0, "fixed sizes only");
   static_assert(MR::RowsAtCompileTime == N, "R has the rows of L");
   static_assert(MC::RowsAtCompileTime == K && MC::ColsAtCompileTime == M, "C is K x M");
+  static_assert(M0::RowsAtCompileTime == K && M0::ColsAtCompileTime == M, "C0 is K x M");
   static_assert(P == Part::kFull || K == M, "the lower part needs a square C");
   static_assert(!ML::IsRowMajor || K == 1, "column-major L");
   static_assert(!MR::IsRowMajor || M == 1, "column-major R");
   static_assert(!MC::IsRowMajor || M == 1 || K == 1, "column-major C");
+  static_assert(!M0::IsRowMajor || M == 1 || K == 1, "column-major C0");
 #if TRON_SMALL_PRODUCTS_SSE2
   if constexpr (N % 2 == 0) {
     TRON_ASSERT(packet_aligned(L) && packet_aligned(R));
-    sse2::dot_entries<N, K, M, P, C>(L.data(), R.data(), out.data(),
+    sse2::dot_entries<N, K, M, P, C>(L.data(), R.data(), C0.data(), out.data(),
                                      std::make_integer_sequence<int, K * M>());
     return;
   }
 #endif
   if constexpr (C == Combine::kAdd) {
+    if (static_cast<const void*>(C0.data()) != static_cast<const void*>(out.data())) out = C0;
     out.noalias() += L.transpose() * R;
   } else {
     out.noalias() = L.transpose() * R;
   }
+}
+
+}  // namespace impl
+
+/// C (N x M) = or += L (N x K) times R (K x M), or times R' with R (M x K) when S is
+/// kTransposed; with Part::kLower (N == M) only the entries described at Part are written.
+/// Every argument is a fixed-size column-major Eigen matrix (or column vector); C must not
+/// alias L or R.
+template <Part P = Part::kFull, Combine C = Combine::kAdd, Side S = Side::kPlain, class ML,
+          class MR, class MC>
+inline void product(const ML& L, const MR& R, MC& out) {
+  impl::product<P, C, S>(out, L, R, out);
+}
+
+/// C = C0 + L R (or + L R' with Side::kTransposed): product<P, Combine::kAdd, S> on a copy
+/// of C0 without the copy. C0 (C's shape, column-major) may be C itself; with Part::kLower
+/// the entries outside the part are left as they were or set to C0's.
+template <Part P = Part::kFull, Side S = Side::kPlain, class M0, class ML, class MR, class MC>
+inline void product_plus(const M0& C0, const ML& L, const MR& R, MC& out) {
+  impl::product<P, Combine::kAdd, S>(C0, L, R, out);
+}
+
+/// C (K x M) = or += L' R with L (N x K) and R (N x M): dot products of columns. With
+/// Part::kLower (K == M) only the entries on and below the diagonal are written.
+template <Part P = Part::kFull, Combine C = Combine::kAdd, class ML, class MR, class MC>
+inline void transposed_product(const ML& L, const MR& R, MC& out) {
+  impl::transposed_product<P, C>(out, L, R, out);
+}
+
+/// C = C0 + L'R: transposed_product<P, Combine::kAdd> on a copy of C0 without the copy (C0
+/// may be C; with Part::kLower the entries above the diagonal are left or set to C0's).
+template <Part P = Part::kFull, class M0, class ML, class MR, class MC>
+inline void transposed_product_plus(const M0& C0, const ML& L, const MR& R, MC& out) {
+  impl::transposed_product<P, Combine::kAdd>(C0, L, R, out);
 }
 
 /// Copies the strict lower triangle of the square fixed-size V into its upper one.

@@ -5,6 +5,7 @@
 // iteration computed by the two code paths) on linear and nonlinear problems.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
@@ -79,8 +80,28 @@ void check_products(std::mt19937& rng) {
     Tc = T0;
     detail::transposed_product<Part::kFull, Combine::kAssign>(L, L2, Tc);
     EXPECT_LE(max_error(Tc, (L.transpose() * L2).eval(), Part::kFull), tol);
+    Tc = random_matrix<K, M>(rng);
+    detail::transposed_product_plus(T0, L, L2, Tc);
+    EXPECT_LE(max_error(Tc, (T0 + L.transpose() * L2).eval(), Part::kFull), tol);
+
+    // C = C0 + L R from a separate C0 (C's previous contents are not read), and in place.
+    C = random_matrix<N, M>(rng);
+    detail::product_plus(C0, L, R, C);
+    EXPECT_LE(max_error(C, added, Part::kFull), tol);
+    C = random_matrix<N, M>(rng);
+    detail::product_plus<Part::kFull, Side::kTransposed>(C0, L, Rt, C);
+    EXPECT_LE(max_error(C, added, Part::kFull), tol);
+    C = C0;
+    detail::product_plus(C, L, R, C);
+    EXPECT_LE(max_error(C, added, Part::kFull), tol);
 
     if constexpr (N == M) {
+      C = random_matrix<N, M>(rng);
+      detail::product_plus<Part::kLower>(C0, L, R, C);
+      EXPECT_LE(max_error(C, added, Part::kLower), tol);
+      C = random_matrix<N, M>(rng);
+      detail::product_plus<Part::kLower, Side::kTransposed>(C0, L, Rt, C);
+      EXPECT_LE(max_error(C, added, Part::kLower), tol);
       C = C0;
       detail::product<Part::kLower>(L, R, C);
       EXPECT_LE(max_error(C, added, Part::kLower), tol);
@@ -96,6 +117,9 @@ void check_products(std::mt19937& rng) {
       Tc = T0;
       detail::transposed_product<Part::kLower>(L, L2.template leftCols<M>().eval(), Tc);
       const Eigen::Matrix<double, K, M> full = T0 + L.transpose() * L2.template leftCols<M>();
+      EXPECT_LE(max_error(Tc, full, Part::kLower), tol);
+      Tc = random_matrix<K, M>(rng);
+      detail::transposed_product_plus<Part::kLower>(T0, L, L2.template leftCols<M>().eval(), Tc);
       EXPECT_LE(max_error(Tc, full, Part::kLower), tol);
     }
   }
@@ -115,6 +139,48 @@ TEST(SmallProducts, MatchEigenOnRandomInstances) {
   check_products<3, 2, 3>(rng);
   check_products<2, 1, 2>(rng);
   check_products<8, 5, 8>(rng);
+  check_products<5, 3, 5>(rng);  // odd sizes: the Eigen path
+  check_products<6, 5, 1>(rng);
+}
+
+// The unrolled inverse of a small SPD matrix plus a shift, and its negative, against Eigen's
+// LLT; a matrix that is not positive definite is refused.
+template <int N>
+void check_spd_inverse(std::mt19937& rng) {
+  SCOPED_TRACE(N);
+  for (int rep = 0; rep < 10; ++rep) {
+    const Eigen::Matrix<double, N, N> G = random_matrix<N, N>(rng);
+    const Eigen::Matrix<double, N, N> H = G * G.transpose();
+    const double shift = 0.1 * rep;
+    Eigen::Matrix<double, N, N> shifted = H;
+    shifted.diagonal().array() += shift;
+    const Eigen::Matrix<double, N, N> reference =
+        shifted.llt().solve(Eigen::Matrix<double, N, N>::Identity());
+    Eigen::Matrix<double, N, N> inv, neg;
+    double lo = 0.0, hi = 0.0;
+    ASSERT_TRUE(small_spd_inverse<N>(H, shift, inv, &lo, &hi));
+    const double scale = reference.cwiseAbs().maxCoeff();
+    EXPECT_LE((inv - reference).cwiseAbs().maxCoeff(), 1e-9 * scale);
+    const Eigen::VectorXd pivots = shifted.llt().matrixLLT().diagonal();
+    EXPECT_NEAR(lo, pivots.minCoeff(), 1e-12 * pivots.maxCoeff());
+    EXPECT_NEAR(hi, pivots.maxCoeff(), 1e-12 * pivots.maxCoeff());
+    ASSERT_TRUE((small_spd_inverse<N, true>(H, shift, neg, &lo, &hi)));
+    EXPECT_EQ((neg + inv).cwiseAbs().maxCoeff(), 0.0);
+  }
+  Eigen::Matrix<double, N, N> indefinite = Eigen::Matrix<double, N, N>::Identity();
+  indefinite(N - 1, N - 1) = -1.0;
+  Eigen::Matrix<double, N, N> inv;
+  double lo = 0.0, hi = 0.0;
+  EXPECT_FALSE(small_spd_inverse<N>(indefinite, 0.0, inv, &lo, &hi));
+  EXPECT_TRUE(small_spd_inverse<N>(indefinite, 2.0, inv, &lo, &hi));  // shifted: I and 1
+}
+
+TEST(SmallSpdInverse, MatchesEigenWithAndWithoutShift) {
+  std::mt19937 rng(11);
+  check_spd_inverse<1>(rng);
+  check_spd_inverse<2>(rng);
+  check_spd_inverse<3>(rng);
+  check_spd_inverse<4>(rng);
 }
 
 TEST(SmallProducts, MirrorLowerMakesTheMatrixSymmetric) {
@@ -168,6 +234,21 @@ TEST(IlqrWorkspace, FixedSizeMatchesDynamicOnTheSatellite) {
     SCOPED_TRACE(mu);
     expect_same_runs<6, 3>(problem, smoothed, u0, 1, mu, 1e-6);
     expect_same_runs<6, 3>(problem, active, u0, 1, mu, 1e-6);
+  }
+}
+
+// With a thrust box that the unconstrained steps leave: the box-QP gains (K from the free
+// rows, handed to the forward pass transposed) by both code paths.
+TEST(IlqrWorkspace, FixedSizeMatchesDynamicOnTheBoundedSatellite) {
+  ocp::Problem problem = test::satellite_problem();
+  problem.set_control_bounds(Eigen::Vector3d::Constant(-0.02), Eigen::Vector3d::Constant(0.02));
+  ocp::DualWeights duals(problem);
+  SmoothedObjective smoothed(problem, duals, 0.1);
+  const Eigen::MatrixXd u0 = Eigen::MatrixXd::Constant(3, 100, 0.01);
+  for (double mu : {0.0, 1e-3}) {
+    SCOPED_TRACE(mu);
+    expect_same_runs<6, 3>(problem, smoothed, u0, 1, mu, 1e-6);
+    expect_same_runs<6, 3>(problem, smoothed, u0, 3, mu, 1e-6);
   }
 }
 
