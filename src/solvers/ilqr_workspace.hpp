@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "tron/core/iteration_log.hpp"
@@ -238,10 +239,6 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         Kt_(n_, m_),
         W_(n_, m_),
         rollout_probe_(VecX::Zero(n_)),
-        probe_u_(m_),
-        probe_xx_(n_, n_),
-        probe_ux_(m_, n_),
-        probe_uu_(m_, m_),
         linear_(problem.dynamics().is_linear()),
         box_qp_(m_),
         box_lo_(m_),
@@ -509,6 +506,12 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     return {u.col(t).data(), m_};
   }
 
+  // Column t as a plain vector map: the objective's Ref arguments bind to it without the
+  // run-time stride checks of a Block.
+  static Eigen::Map<const Eigen::VectorXd> col(const Eigen::MatrixXd& m, int t) {
+    return {m.data() + static_cast<Eigen::Index>(t) * m.rows(), m.rows()};
+  }
+
   // Whether every entry of the trajectory is finite (one vectorised sum: x * 0 is 0 for finite
   // x and NaN otherwise; Eigen's allFinite() tests entry by entry).
   static bool all_finite(const Eigen::MatrixXd& M) { return (M.array() * 0.0).sum() == 0.0; }
@@ -527,11 +530,11 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
             Eigen::MatrixXd& x_out) {
     if constexpr (kFast) {
       if (linear_) {
-        x_next_fixed_ = c_;
-        detail::product(A_, xcol(x, t), x_next_fixed_);
-        detail::product(B_, ucol(u, t), x_next_fixed_);
-        xcol(x_out, t + 1) = x_next_fixed_;
-        rollout_probe_ += x_next_fixed_ * 0.0;
+        // Straight into the column (aligned: n is even and the trajectory is Eigen-allocated).
+        Eigen::Map<VecX> next = xcol(x_out, t + 1);
+        detail::product_plus(c_, A_, xcol(x, t), next);
+        detail::product(B_, ucol(u, t), next);
+        rollout_probe_ += next * 0.0;
         return;
       }
     }
@@ -559,24 +562,24 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
                        const ocp::ControlTrajectory& u) {
     if (t == T_) {
       switch (pass) {
-        case Pass::kValue: return objective.value(T_, x.col(T_), no_u_);
+        case Pass::kValue: return objective.value(T_, col(x, T_), no_u_);
         case Pass::kGradient:
-          return objective.gradient(T_, x.col(T_), no_u_, d.lx[T_], no_lu_, d.lxx[T_], no_lux_,
+          return objective.gradient(T_, col(x, T_), no_u_, d.lx[T_], no_lu_, d.lxx[T_], no_lux_,
                                     no_luu_);
         case Pass::kDerivatives:
-          return objective.derivatives(T_, x.col(T_), no_u_, d.lx[T_], no_lu_, d.lxx[T_],
+          return objective.derivatives(T_, col(x, T_), no_u_, d.lx[T_], no_lu_, d.lxx[T_],
                                        no_lux_, no_luu_);
       }
     }
-    if (pass == Pass::kValue) return objective.value(t, x.col(t), u.col(t));
+    if (pass == Pass::kValue) return objective.value(t, col(x, t), col(u, t));
     if (!linear_) {
-      problem_.dynamics().linearize(t, x.col(t), u.col(t), x_next_, d.fx[t], d.fu[t]);
+      problem_.dynamics().linearize(t, col(x, t), col(u, t), x_next_, d.fx[t], d.fu[t]);
     }
     if (pass == Pass::kGradient) {
-      return objective.gradient(t, x.col(t), u.col(t), d.lx[t], d.lu[t], d.lxx[t], d.lux[t],
+      return objective.gradient(t, col(x, t), col(u, t), d.lx[t], d.lu[t], d.lxx[t], d.lux[t],
                                 d.luu[t]);
     }
-    return objective.derivatives(t, x.col(t), u.col(t), d.lx[t], d.lu[t], d.lxx[t], d.lux[t],
+    return objective.derivatives(t, col(x, t), col(u, t), d.lx[t], d.lu[t], d.lxx[t], d.lux[t],
                                  d.luu[t]);
   }
 
@@ -631,40 +634,34 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   }
 
   // adjoint() for fixed sizes: the products through the kernels, and the finiteness of
-  // everything read in one test at the end (x * 0 is 0 for every finite x and NaN otherwise,
-  // so the sums of those products are 0 exactly when every entry is finite).
+  // everything read in one test at the end (detail::FiniteProbe: x * 0 is 0 for every finite x
+  // and NaN otherwise, so the sum of those products is 0 exactly when every entry is finite).
   double adjoint_fixed(const Derivatives& d, bool hessians) {
     double gnorm = 0.0;
-    p_ = d.lx[T_];
-    probe_u_.setZero();
-    if (hessians) {
-      probe_xx_ = d.lxx[T_] * 0.0;
-      probe_ux_.setZero();
-      probe_uu_.setZero();
-    }
+    VecX* p = &p_;  // p_{t+1} and p_t alternate between the two buffers
+    VecX* p_next = &p_next_;
+    *p = d.lx[T_];
+    detail::FiniteProbe probe;
+    if (hessians) probe.add(d.lxx[T_]);
     const bool bounds = problem_.has_control_bounds();
     for (int t = T_ - 1; t >= 0; --t) {
-      grad_u_ = d.lu[t];
-      detail::transposed_product(d.fu[t], p_, grad_u_);
-      probe_u_ += grad_u_ * 0.0;
+      detail::transposed_product_plus(d.lu[t], d.fu[t], *p, grad_u_);
+      probe.add(grad_u_);
       if (hessians) {
-        probe_xx_ += d.lxx[t] * 0.0;
-        probe_ux_ += d.lux[t] * 0.0;
-        probe_uu_ += d.luu[t] * 0.0;
+        probe.add(d.lxx[t]);
+        probe.add(d.lux[t]);
+        probe.add(d.luu[t]);
       }
       gnorm = std::max(gnorm, bounds ? projected_norm(u_linearized_->col(t))
                                      : grad_u_.cwiseAbs().maxCoeff());
-      p_next_ = d.lx[t];
       if (linear_) {
-        detail::product(At_, p_, p_next_);  // A' stored: packets instead of dot products
+        detail::product_plus(d.lx[t], At_, *p, *p_next);  // A' stored: packets, no dot products
       } else {
-        detail::transposed_product(d.fx[t], p_, p_next_);
+        detail::transposed_product_plus(d.lx[t], d.fx[t], *p, *p_next);
       }
-      p_.swap(p_next_);
+      std::swap(p, p_next);
     }
-    double probe = probe_u_.sum();
-    if (hessians) probe += probe_xx_.sum() + probe_ux_.sum() + probe_uu_.sum();
-    return probe == 0.0 ? gnorm : std::numeric_limits<double>::quiet_NaN();
+    return probe.finite() ? gnorm : std::numeric_limits<double>::quiet_NaN();
   }
 
   double adjoint_general(const Derivatives& d, bool hessians) {
@@ -1060,10 +1057,6 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   MatXU Qxu_, Kt_;  // Qux', K'
   MatXU W_;         // K'Quu + Qux' (the backward pass's general value update)
   VecX rollout_probe_;  // sum of x_t * 0 over the last rollout (fixed-size linear steps)
-  VecU probe_u_;    // finiteness probes of adjoint_fixed()
-  MatXX probe_xx_;
-  MatUX probe_ux_;
-  MatUU probe_uu_;
   double dV1_ = 0.0, dV2_ = 0.0;
   bool gains_minimise_ = false;
   bool speculate_ = true;  // the last line search took the full step

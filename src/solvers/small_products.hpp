@@ -217,6 +217,43 @@ inline void transposed_product_plus(const M0& C0, const ML& L, const MR& R, MC& 
   impl::transposed_product<P, Combine::kAdd>(C0, L, R, out);
 }
 
+/// Whether every entry of some fixed-size matrices is finite: the products x * 0 (0 for a
+/// finite x, NaN otherwise) summed in one accumulator, a packet of two with SSE2. A plain sum
+/// of the entries would be cheaper but can overflow to infinity on finite entries.
+class FiniteProbe {
+ public:
+  template <class M>
+  void add(const M& m) {
+    constexpr int S = M::SizeAtCompileTime;
+    static_assert(S > 0, "fixed sizes only");
+    const double* x = m.data();  // contiguous: a plain fixed-size matrix or vector
+#if TRON_SMALL_PRODUCTS_SSE2
+    const __m128d zero = _mm_setzero_pd();
+#pragma GCC unroll 32
+    for (int i = 0; i + 1 < S; i += 2) acc_ = _mm_add_pd(acc_, _mm_mul_pd(_mm_loadu_pd(x + i), zero));
+    if constexpr (S % 2 == 1) acc_ = _mm_add_sd(acc_, _mm_mul_sd(_mm_load_sd(x + S - 1), zero));
+#else
+    for (int i = 0; i < S; ++i) acc_ += x[i] * 0.0;
+#endif
+  }
+
+  /// True when every entry added so far is finite.
+  bool finite() const {
+#if TRON_SMALL_PRODUCTS_SSE2
+    return _mm_cvtsd_f64(_mm_add_sd(acc_, _mm_unpackhi_pd(acc_, acc_))) == 0.0;
+#else
+    return acc_ == 0.0;
+#endif
+  }
+
+ private:
+#if TRON_SMALL_PRODUCTS_SSE2
+  __m128d acc_ = _mm_setzero_pd();
+#else
+  double acc_ = 0.0;
+#endif
+};
+
 /// Copies the strict lower triangle of the square fixed-size V into its upper one.
 template <class MV>
 inline void mirror_lower(MV& V) {

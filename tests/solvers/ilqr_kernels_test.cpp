@@ -143,6 +143,53 @@ TEST(SmallProducts, MatchEigenOnRandomInstances) {
   check_products<6, 5, 1>(rng);
 }
 
+// The finiteness probe: true for finite entries (also huge ones whose plain sum overflows),
+// false once any entry of any added matrix is NaN or infinite, at odd and even sizes.
+template <int R, int C>
+void check_probe(std::mt19937& rng) {
+  SCOPED_TRACE(testing::Message() << R << " x " << C);
+  const Eigen::Matrix<double, R, C> M = random_matrix<R, C>(rng);
+  const Eigen::Matrix<double, 2, 3> other = random_matrix<2, 3>(rng);
+  {
+    detail::FiniteProbe probe;
+    probe.add(M);
+    probe.add(other);
+    EXPECT_TRUE(probe.finite());
+  }
+  {
+    detail::FiniteProbe probe;
+    const Eigen::Matrix<double, R, C> huge =
+        Eigen::Matrix<double, R, C>::Constant(std::numeric_limits<double>::max());
+    probe.add(huge);
+    probe.add(huge);
+    EXPECT_TRUE(probe.finite());
+  }
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity()};
+  for (double b : bad) {
+    for (int i = 0; i < R * C; ++i) {  // every position, the last (odd) one included
+      Eigen::Matrix<double, R, C> Mb = M;
+      Mb.data()[i] = b;
+      detail::FiniteProbe probe;
+      probe.add(other);
+      probe.add(Mb);
+      probe.add(other);
+      EXPECT_FALSE(probe.finite()) << "entry " << i << " = " << b;
+    }
+  }
+}
+
+TEST(FiniteProbe, DetectsEveryNonFiniteEntry) {
+  std::mt19937 rng(5);
+  check_probe<6, 6>(rng);
+  check_probe<3, 6>(rng);
+  check_probe<3, 3>(rng);
+  check_probe<3, 1>(rng);
+  check_probe<1, 1>(rng);
+  check_probe<5, 1>(rng);
+}
+
 // The unrolled inverse of a small SPD matrix plus a shift, and its negative, against Eigen's
 // LLT; a matrix that is not positive definite is refused.
 template <int N>
