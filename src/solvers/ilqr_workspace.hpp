@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -256,6 +257,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       c_ = c;
       At_ = A_.transpose();
       Bt_ = B_.transpose();
+      if constexpr (kFast) {
+        A_packets_.set(A_);
+        B_packets_.set(B_);
+      }
       for (int t = 0; t < T_; ++t) {
         d_.fx[t] = d_trial_.fx[t] = A_;
         d_.fu[t] = d_trial_.fu[t] = B_;
@@ -717,10 +722,17 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     for (int t = T_ - 1; t >= 0; --t) {
       const MatXX& A = d_.fx[t];
       const MatXU& B = d_.fu[t];
-      if (!linear_) At_ = A.transpose();
       // Vxx_ (full, symmetric) and Vx_ are the value function's derivatives at t + 1.
-      detail::product<Part::kFull, Combine::kAssign>(Vxx_, A, VxxFx_);
-      detail::product<Part::kFull, Combine::kAssign>(Vxx_, B, VxxFu_);
+      if (linear_) {
+        detail::product<Part::kFull, Combine::kAssign, Side::kBroadcast>(Vxx_, A_packets_,
+                                                                         VxxFx_);
+        detail::product<Part::kFull, Combine::kAssign, Side::kBroadcast>(Vxx_, B_packets_,
+                                                                         VxxFu_);
+      } else {
+        At_ = A.transpose();
+        detail::product<Part::kFull, Combine::kAssign>(Vxx_, A, VxxFx_);
+        detail::product<Part::kFull, Combine::kAssign>(Vxx_, B, VxxFu_);
+      }
       detail::product_plus(d_.lx[t], At_, Vx_, Qx_);  // A' stored: packets, no dot products
       detail::transposed_product_plus(d_.lu[t], B, Vx_, Qu_);
       detail::product_plus<Part::kLower>(d_.lxx[t], At_, VxxFx_, Qxx_);
@@ -1052,6 +1064,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   MatXX A_;
   MatXU B_;
   VecX c_;
+  // A and B of linear dynamics as packets of duplicated entries (fixed sizes, kFast).
+  struct NoPackets {};
+  std::conditional_t<kFast, detail::Broadcast<Nx, Nx>, NoPackets> A_packets_;
+  std::conditional_t<kFast, detail::Broadcast<Nx, Nu>, NoPackets> B_packets_;
   MatXX At_;        // A' (constant for linear dynamics, else of the step in the backward pass)
   MatUX Bt_;        // B'
   MatXU Qxu_, Kt_;  // Qux', K'

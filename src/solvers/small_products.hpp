@@ -31,8 +31,34 @@ enum class Part { kFull, kLower };
 /// How a product combines with C: C = product or C += product.
 enum class Combine { kAssign, kAdd };
 
-/// How the right factor is read: as stored, or transposed (R'(k, j) = R(j, k)).
-enum class Side { kPlain, kTransposed };
+/// How the right factor is read: as stored, transposed (R'(k, j) = R(j, k)), or as a
+/// Broadcast (each entry stored as a packet of two copies, for a constant right factor).
+enum class Side { kPlain, kTransposed, kBroadcast };
+
+/// A constant K x M right factor kept twice: as a matrix (for the Eigen path) and with each
+/// entry duplicated into a packet, column-major, so that the packet kernels load R(k, j) as
+/// one aligned packet instead of broadcasting it on every use.
+template <int K, int M>
+struct Broadcast {
+  static_assert(K > 0 && M > 0, "fixed sizes only");
+  static constexpr int RowsAtCompileTime = K;
+  static constexpr int ColsAtCompileTime = M;
+  static constexpr bool IsRowMajor = false;
+
+  void set(const Eigen::Matrix<double, K, M>& m) {
+    matrix = m;
+    for (int j = 0; j < M; ++j) {
+      for (int k = 0; k < K; ++k) {
+        packets[2 * (k + K * j)] = m(k, j);
+        packets[2 * (k + K * j) + 1] = m(k, j);
+      }
+    }
+  }
+  const double* data() const { return packets; }
+
+  Eigen::Matrix<double, K, M> matrix = Eigen::Matrix<double, K, M>::Zero();
+  alignas(16) double packets[2 * K * M] = {};
+};
 
 template <class M>
 inline bool packet_aligned(const M& m) {
@@ -55,9 +81,13 @@ inline void product_column(const double* l, const double* r, const double* c0, d
   }
 #pragma GCC unroll 8
   for (int k = 0; k < K; ++k) {
-    // R(k, J): stored K x M (plain) or M x K (transposed, KR = M).
-    const double rk = S == Side::kPlain ? r[k + K * J] : r[J + KR * k];
-    const __m128d s = _mm_set1_pd(rk);
+    // R(k, J): stored K x M (plain), M x K (transposed, KR = M) or as packets (broadcast).
+    __m128d s;
+    if constexpr (S == Side::kBroadcast) {
+      s = _mm_load_pd(r + 2 * (k + K * J));
+    } else {
+      s = _mm_set1_pd(S == Side::kPlain ? r[k + K * J] : r[J + KR * k]);
+    }
 #pragma GCC unroll 8
     for (int p = p0; p < np; ++p) {
       acc[p] = _mm_add_pd(acc[p], _mm_mul_pd(_mm_load_pd(l + N * k + 2 * p), s));
@@ -118,8 +148,9 @@ inline void product(const M0& C0, const ML& L, const MR& R, MC& out) {
   static_assert(N > 0 && K > 0 && M > 0, "fixed sizes only");
   static_assert(MC::RowsAtCompileTime == N, "C has the rows of L");
   static_assert(M0::RowsAtCompileTime == N && M0::ColsAtCompileTime == M, "C0 has C's shape");
-  static_assert(S == Side::kPlain ? (MR::RowsAtCompileTime == K && MR::ColsAtCompileTime == M)
-                                  : (MR::RowsAtCompileTime == M && MR::ColsAtCompileTime == K),
+  static_assert(S != Side::kTransposed
+                    ? (MR::RowsAtCompileTime == K && MR::ColsAtCompileTime == M)
+                    : (MR::RowsAtCompileTime == M && MR::ColsAtCompileTime == K),
                 "R does not match L and C");
   static_assert(P == Part::kFull || N == M, "the lower part needs a square C");
   static_assert(!ML::IsRowMajor || K == 1, "column-major L");
@@ -138,7 +169,13 @@ inline void product(const M0& C0, const ML& L, const MR& R, MC& out) {
   if constexpr (C == Combine::kAdd) {
     if (static_cast<const void*>(C0.data()) != static_cast<const void*>(out.data())) out = C0;
   }
-  if constexpr (S == Side::kPlain) {
+  if constexpr (S == Side::kBroadcast) {
+    if constexpr (C == Combine::kAdd) {
+      out.noalias() += L * R.matrix;
+    } else {
+      out.noalias() = L * R.matrix;
+    }
+  } else if constexpr (S == Side::kPlain) {
     if constexpr (C == Combine::kAdd) {
       out.noalias() += L * R;
     } else {
@@ -186,7 +223,7 @@ inline void transposed_product(const M0& C0, const ML& L, const MR& R, MC& out) 
 }  // namespace impl
 
 /// C (N x M) = or += L (N x K) times R (K x M), or times R' with R (M x K) when S is
-/// kTransposed; with Part::kLower (N == M) only the entries described at Part are written.
+/// kTransposed (R a Broadcast<K, M> when S is kBroadcast); with Part::kLower (N == M) only the entries described at Part are written.
 /// Every argument is a fixed-size column-major Eigen matrix (or column vector); C must not
 /// alias L or R.
 template <Part P = Part::kFull, Combine C = Combine::kAdd, Side S = Side::kPlain, class ML,

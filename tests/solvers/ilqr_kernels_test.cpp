@@ -70,6 +70,18 @@ void check_products(std::mt19937& rng) {
     C = C0;
     detail::product<Part::kFull, Combine::kAdd, Side::kTransposed>(L, Rt, C);
     EXPECT_LE(max_error(C, added, Part::kFull), tol);
+    // R as packets of duplicated entries.
+    detail::Broadcast<K, M> Rb;
+    Rb.set(R);
+    C = C0;
+    detail::product<Part::kFull, Combine::kAdd, Side::kBroadcast>(L, Rb, C);
+    EXPECT_LE(max_error(C, added, Part::kFull), tol);
+    C = random_matrix<N, M>(rng);
+    detail::product<Part::kFull, Combine::kAssign, Side::kBroadcast>(L, Rb, C);
+    EXPECT_LE(max_error(C, (L * R).eval(), Part::kFull), tol);
+    C = random_matrix<N, M>(rng);
+    detail::product_plus<Part::kFull, Side::kBroadcast>(C0, L, Rb, C);
+    EXPECT_LE(max_error(C, added, Part::kFull), tol);
 
     // C'C-like products: L'L2 for a second left factor.
     const Eigen::Matrix<double, N, M> L2 = random_matrix<N, M>(rng);
