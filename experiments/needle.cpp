@@ -354,8 +354,39 @@ Mat4 right_product_matrix(const Vec4& p) {  // Q(p)
   return Q;
 }
 
+// The step's half-angle terms (S, C and S's slopes) and left-Jacobian slopes at rho = |omega|^2:
+// half_angle_with_slopes and left_jacobian_slopes with the one sincos of th/2 they share.
+void step_angle_terms(double rho, HalfAngle& h, LeftJacobianSlopes& j) {
+  if (rho < 1e-2) {
+    h = half_angle_with_slopes(rho);
+    j = left_jacobian_slopes(rho);
+    return;
+  }
+  const double th = std::sqrt(rho);
+  const double sh = std::sin(0.5 * th), ch = std::cos(0.5 * th);
+  h.S = sh / th;
+  h.C = ch;
+  h.S1 = (h.C - 2.0 * h.S) / (4.0 * rho);
+  h.S2 = -(0.25 * h.S + 6.0 * h.S1) / (4.0 * rho);
+  const double s = 2.0 * sh * ch;
+  const RotationCoefficients<double> k{s / th, 2.0 * sh * sh / rho, (th - s) / (rho * th)};
+  j.b = k.b;
+  j.c = k.c;
+  coefficient_slopes(rho, k, j.db, j.dc);
+  const double da = (1.0 - rho * k.b - k.a) / (2.0 * rho);
+  j.d2b = (da - 4.0 * j.db) / (2.0 * rho);
+  j.d2c = (j.db - 5.0 * j.dc) / (2.0 * rho);
+}
+
 // Adds the rotation vector's block of sum_i lambda_i d2F_i/dx2 to hrr, d2/du dr to hur and
 // d2/du2 to huu (every other entry of the Hessian is zero: F is affine in p).
+//
+// The chain rule is applied through the derivatives of the product n = q (x) p: with
+// A = dn/dr = Q(p) Jq and B = dn/d(o0, o2) = P(q) Jp, the rotation part's Hessian blocks in
+// (r, y) are A' Lam A, A' Lam B and B' Lam B (Lam the Hessian of lambda_r' Log in n), which
+// is cheaper than forming the 4 x 4 Hessians of Phi in (q, p) first. p(y) does not depend on
+// L and omega's middle entry is 0, so only two columns of p's Jacobian are formed. The blocks
+// are assembled on their lower triangles and mirrored (exactly symmetric).
 void add_needle_curvature(double dt,
                           const Eigen::Matrix<double, 6, 1>& x,
                           const Eigen::Vector3d& u,
@@ -363,17 +394,28 @@ void add_needle_curvature(double dt,
                           Eigen::Matrix3d& hrr,
                           Eigen::Matrix3d& hur,
                           Eigen::Matrix3d& huu) {
+  using Mat42 = Eigen::Matrix<double, 4, 2>;
   const double v = u(0), w = u(1), k = u(2);
   const Eigen::Vector3d lp = lambda.head<3>(), lr = lambda.tail<3>();
   const QuaternionMap qr(Eigen::Vector3d(x.tail<3>()));
   const Vec4& q = qr.q;
 
-  // The step: y = (o0, o2, L), its translation dp(y) with Jacobian Jd, its quaternion p(y).
+  // The step: y = (o0, o2, L), its translation dp(y) with Jacobian Jd, its quaternion
+  // p(y) = (C, S o0, 0, S o2) with Jacobian Jp in (o0, o2).
   const double o0 = v * k * dt, o2 = w * dt, L = v * dt;
-  const Eigen::Vector3d omega(o0, 0.0, o2);
-  const QuaternionMap qo(omega);
-  const double a2 = qo.rho;
-  const LeftJacobianSlopes j = left_jacobian_slopes(a2);
+  const double a2 = o0 * o0 + o2 * o2;
+  HalfAngle h;
+  LeftJacobianSlopes j;
+  step_angle_terms(a2, h, j);
+  const Vec4 pq(h.C, h.S * o0, 0.0, h.S * o2);
+  Mat42 Jp;
+  {
+    const double s1 = 2.0 * h.S1;
+    Jp << -0.5 * h.S * o0, -0.5 * h.S * o2,  //
+        s1 * (o0 * o0) + h.S, s1 * (o0 * o2),  //
+        0.0, 0.0,                              //
+        s1 * (o2 * o0), s1 * (o2 * o2) + h.S;
+  }
   const Eigen::Vector3d dp(j.c * o0 * o2 * L, -j.b * o0 * L, L * (1.0 - j.c * o0 * o0));
   Eigen::Matrix3d Jd;  // d(dp)/d(o0, o2, L)
   Jd << L * o2 * (j.c + 2.0 * o0 * o0 * j.dc), L * o0 * (j.c + 2.0 * o2 * o2 * j.dc),
@@ -381,9 +423,6 @@ void add_needle_curvature(double dt,
       -L * (j.b + 2.0 * o0 * o0 * j.db), -2.0 * L * o0 * o2 * j.db, -j.b * o0,  //
       -2.0 * L * o0 * (j.c + o0 * o0 * j.dc), -2.0 * L * o0 * o0 * o2 * j.dc,
       1.0 - j.c * o0 * o0;
-  Mat43 Jp = Mat43::Zero();  // dp(y)/dy: omega = (o0, 0, o2), nothing in L
-  Jp.col(0) = qo.J.col(0);
-  Jp.col(1) = qo.J.col(2);
 
   // Position part lambda_p' Rot(q) dp = q' M q, M = [[l.d, (d x l)'], [d x l, l d' + d l' - (l.d) I]].
   const double ld = lp.dot(dp);
@@ -394,7 +433,6 @@ void add_needle_curvature(double dt,
   M.block<1, 3>(0, 1) = dxl.transpose();
   M.bottomRightCorner<3, 3>() = lp * dp.transpose() + dp * lp.transpose();
   M.bottomRightCorner<3, 3>().diagonal().array() -= ld;
-  const Vec4 Mq = M * q;
   // beta = Rot(q)' lambda_p = d(q'Mq)/d(dp); column i of d(2 M q)/d(dp) is 2 M(lambda_p, e_i) q.
   const double qw = q(0);
   const Eigen::Vector3d qv = q.tail<3>();
@@ -411,7 +449,6 @@ void add_needle_curvature(double dt,
   }
 
   // Rotation part lambda_r' Log(n), n = s q (x) p: gradient mu and Hessian Lam in n.
-  const Vec4& pq = qo.q;
   const Mat4 P = left_product_matrix(q);
   const Mat4 Q = right_product_matrix(pq);
   Vec4 n = P * pq;
@@ -469,65 +506,99 @@ void add_needle_curvature(double dt,
       -mv(2), -mw, mv(0),                              //
       mv(1), -mv(0), -mw;
 
-  // Phi's derivatives in (q, p) and then in (q, y).
-  const Vec4 Phi_q = 2.0 * Mq + sign * (Q.transpose() * mu);
+  // Phi's gradients in q and p; n's Jacobians in r and in (o0, o2).
+  Vec4 Phi_q = 2.0 * (M * q);
+  Phi_q.noalias() += sign * (Q.transpose() * mu);
   const Vec4 nu = sign * (P.transpose() * mu);  // Phi_p
-  const Mat4 LamQ = Lam * Q, LamP = Lam * P;
-  const Mat4 Phi_qq = 2.0 * M + Q.transpose() * LamQ;
-  const Mat4 Phi_qp = Q.transpose() * LamP + C;
-  const Mat4 Phi_pp = P.transpose() * LamP;
-  Mat43 Phi_qy = Mqd * Jd;
-  Phi_qy.noalias() += Phi_qp * Jp;
-  Eigen::Matrix3d Phi_yy = Jp.transpose() * Phi_pp * Jp;
-  // p(y)'s weighted Hessian: omega-space (o0, o2) entries only.
-  const Eigen::Matrix3d Hp = qo.weighted_hessian(nu);
-  Phi_yy(0, 0) += Hp(0, 0);
-  Phi_yy(0, 1) += Hp(0, 2);
-  Phi_yy(1, 0) += Hp(2, 0);
-  Phi_yy(1, 1) += Hp(2, 2);
+  Mat43 A;
+  A.noalias() = Q * qr.J;
+  Mat42 B;
+  B.noalias() = P * Jp;
+  Mat43 LA;
+  LA.noalias() = Lam * A;
+  Mat42 LB;
+  LB.noalias() = Lam * B;
+
+  // d2/dr2: Jq' (2 M) Jq + A' Lam A + sum_i Phi_q,i d2q_i/dr2.
+  Mat43 MJ;
+  MJ.noalias() = M * qr.J;
+  Eigen::Matrix3d H;
+  H.noalias() = 2.0 * (qr.J.transpose() * MJ);
+  H.noalias() += A.transpose() * LA;
+  H += qr.weighted_hessian(Phi_q);
+  // d2/dr dy: Jq' (Mqd Jd + C Jp) + A' Lam B (the last two in the (o0, o2) columns only).
+  Mat43 X;
+  X.noalias() = Mqd * Jd;
+  X.leftCols<2>().noalias() += C * Jp;
+  Eigen::Matrix3d Phi_ry;
+  Phi_ry.noalias() = qr.J.transpose() * X;
+  Phi_ry.leftCols<2>().noalias() += A.transpose() * LB;
+  // d2/dy2 in (o0, o2): B' Lam B + sum_i nu_i d2p_i/d(o0, o2)^2 + L d2(beta'dp/L).
+  Eigen::Matrix2d Y;
+  Y.noalias() = B.transpose() * LB;
+  {
+    // p(y)'s weighted Hessian (QuaternionMap::weighted_hessian at omega = (o0, 0, o2)).
+    const double cr = nu(1) * o0 + nu(3) * o2;
+    const double diag = -0.5 * h.S * nu(0) + 2.0 * h.S1 * cr;
+    const double rr = -h.S1 * nu(0) + 4.0 * h.S2 * cr;
+    Y(0, 0) += rr * (o0 * o0) + 2.0 * h.S1 * (2.0 * nu(1) * o0) + diag;
+    Y(1, 0) += rr * (o2 * o0) + 2.0 * h.S1 * (nu(3) * o0 + o2 * nu(1));
+    Y(1, 1) += rr * (o2 * o2) + 2.0 * h.S1 * (2.0 * nu(3) * o2) + diag;
+  }
   // dp(y)'s weighted Hessian: beta'dp = L h(o0, o2), h = P c + B b + beta_2 with
   // P = beta0 o0 o2 - beta2 o0^2 and B = -beta1 o0, b and c functions of o0^2 + o2^2.
+  double h0, h2;
   {
     const double Pc = beta(0) * o0 * o2 - beta(2) * o0 * o0, Bb = -beta(1) * o0;
     const double P0 = beta(0) * o2 - 2.0 * beta(2) * o0, P2 = beta(0) * o0;
     const double P00 = -2.0 * beta(2), P02 = beta(0);
     const double B0 = -beta(1);
-    const double h0 = P0 * j.c + 2.0 * o0 * Pc * j.dc + B0 * j.b + 2.0 * o0 * Bb * j.db;
-    const double h2 = P2 * j.c + 2.0 * o2 * Pc * j.dc + 2.0 * o2 * Bb * j.db;
+    h0 = P0 * j.c + 2.0 * o0 * Pc * j.dc + B0 * j.b + 2.0 * o0 * Bb * j.db;
+    h2 = P2 * j.c + 2.0 * o2 * Pc * j.dc + 2.0 * o2 * Bb * j.db;
     const double h00 = P00 * j.c + 4.0 * P0 * o0 * j.dc + Pc * (2.0 * j.dc + 4.0 * o0 * o0 * j.d2c) +
                        4.0 * B0 * o0 * j.db + Bb * (2.0 * j.db + 4.0 * o0 * o0 * j.d2b);
     const double h02 = P02 * j.c + 2.0 * (P0 * o2 + P2 * o0) * j.dc + Pc * 4.0 * o0 * o2 * j.d2c +
                        2.0 * B0 * o2 * j.db + Bb * 4.0 * o0 * o2 * j.d2b;
     const double h22 = 4.0 * P2 * o2 * j.dc + Pc * (2.0 * j.dc + 4.0 * o2 * o2 * j.d2c) +
                        Bb * (2.0 * j.db + 4.0 * o2 * o2 * j.d2b);
-    Phi_yy(0, 0) += L * h00;
-    Phi_yy(0, 1) += L * h02;
-    Phi_yy(1, 0) += L * h02;
-    Phi_yy(1, 1) += L * h22;
-    Phi_yy(0, 2) += h0;
-    Phi_yy(2, 0) += h0;
-    Phi_yy(1, 2) += h2;
-    Phi_yy(2, 1) += h2;
+    Y(0, 0) += L * h00;
+    Y(1, 0) += L * h02;
+    Y(1, 1) += L * h22;
   }
+  // Phi_yy = [[Y, (h0, h2)'], [(h0, h2), 0]] (dp is linear in L, p independent of it).
   const double Phi_o0 = Jd.col(0).dot(beta) + Jp.col(0).dot(nu);
 
-  // Back to (r, u): y = (v k dt, w dt, v dt).
-  Eigen::Matrix3d Jy;
-  Jy << k * dt, 0.0, v * dt,  //
-      0.0, dt, 0.0,           //
-      dt, 0.0, 0.0;
-  const Mat43 Phi_qq_Jq = Phi_qq * qr.J;
-  Eigen::Matrix3d H = qr.J.transpose() * Phi_qq_Jq;
-  H += qr.weighted_hessian(Phi_q);
-  const Eigen::Matrix3d Phi_ry = qr.J.transpose() * Phi_qy;  // d2/dr dy
-  hur.noalias() += Jy.transpose() * Phi_ry.transpose();
-  const Eigen::Matrix3d Phi_yy_Jy = Phi_yy * Jy;
-  Eigen::Matrix3d Huu = Jy.transpose() * Phi_yy_Jy;
-  Huu(0, 2) += Phi_o0 * dt;
-  Huu(2, 0) += Phi_o0 * dt;
-  // Symmetric up to rounding: add the symmetric parts, so the blocks stay exactly symmetric.
-  hrr += 0.5 * (H + H.transpose());
-  huu += 0.5 * (Huu + Huu.transpose());
+  // Back to (r, u): y = (v k dt, w dt, v dt), so dy/dv = (k dt, 0, dt), dy/dw = (0, dt, 0),
+  // dy/dk = (v dt, 0, 0), and o0 = v k dt adds Phi_o0 dt to d2/dv dk.
+  const double kd = k * dt, vd = v * dt;
+  for (int c = 0; c < 3; ++c) {
+    hur(0, c) += kd * Phi_ry(c, 0) + dt * Phi_ry(c, 2);
+    hur(1, c) += dt * Phi_ry(c, 1);
+    hur(2, c) += vd * Phi_ry(c, 0);
+  }
+  const double uvv = kd * (kd * Y(0, 0) + 2.0 * dt * h0);
+  const double uwv = dt * (kd * Y(1, 0) + dt * h2);
+  const double ukv = vd * (kd * Y(0, 0) + dt * h0) + Phi_o0 * dt;
+  const double uww = dt * dt * Y(1, 1);
+  const double ukw = vd * dt * Y(1, 0);
+  const double ukk = vd * vd * Y(0, 0);
+  huu(0, 0) += uvv;
+  huu(1, 0) += uwv;
+  huu(0, 1) += uwv;
+  huu(2, 0) += ukv;
+  huu(0, 2) += ukv;
+  huu(1, 1) += uww;
+  huu(2, 1) += ukw;
+  huu(1, 2) += ukw;
+  huu(2, 2) += ukk;
+  // Symmetric up to rounding: add the lower triangle to both sides.
+  for (int c = 0; c < 3; ++c) {
+    hrr(c, c) += H(c, c);
+    for (int r = c + 1; r < 3; ++r) {
+      hrr(r, c) += H(r, c);
+      hrr(c, r) += H(r, c);
+    }
+  }
 }
 
 }  // namespace
