@@ -146,10 +146,10 @@ struct NeedleTask {
   /// budget polishing digits that the task does not report.
   double tron_stationarity_tolerance = 1e-6;
   /// Inner iLQR iterations per dual update at most (the early outer iterations do not need a
-  /// converged inner solve). With DDP from the second dual update and tron_eta = 0.2: cap 20
-  /// takes 51 inner iterations (8 dual updates), 25 takes 55, 30 takes 59, 15 takes 62 (and
-  /// ends at 128.642). With Gauss-Newton throughout (tron_second_order = false): caps 22-30
-  /// take 241-247 (11 dual updates), 20 takes 268 (15).
+  /// converged inner solve). With DDP from the third dual update and tron_eta = 0.2: cap 20
+  /// takes 56 inner iterations (7 dual updates), 15 takes 50, 22 and 25 take 64, 30 takes 73,
+  /// 18 takes 65 (and ends at 128.642). With Gauss-Newton throughout (tron_second_order =
+  /// false): caps 22-30 take 241-247 (11 dual updates), 20 takes 268 (15).
   int tron_max_inner_iterations = 20;
   /// TRON's inner iLQR runs DDP (IlqrOptions::second_order_dynamics, the closed-form
   /// NeedleModel::add_second_order_analytic) from outer iteration tron_second_order_from on,
@@ -157,8 +157,14 @@ struct NeedleTask {
   /// the iteration budget, not the inner Hessian): Gauss-Newton converges only linearly on this
   /// task (its large terminal residual makes the dropped curvature large), see
   /// docs/benchmarks.md, "Needle". Only with analytic_jacobians (autodiff gives none).
+  /// From the third dual update rather than the second: the second inner solve is cheaper in
+  /// Gauss-Newton (no curvature, and none of the failed factorisations that take DDP's
+  /// regularisation from 0 to 10 at the switch), and over the caps 15-30 the whole solve takes
+  /// 15% fewer instructions on average (callgrind; 20: 7 / 56 iterations instead of 8 / 51,
+  /// the same objective to 1e-8 relative and 96 zeros; from the second, cap 15 ends at
+  /// 128.642 after 62).
   bool tron_second_order = true;
-  int tron_second_order_from = 2;
+  int tron_second_order_from = 3;
   /// The dynamics' Jacobians in closed form (NeedleDynamics); false: by automatic
   /// differentiation of NeedleModel (the same values to rounding, about ten times the work).
   bool analytic_jacobians = true;
