@@ -118,20 +118,18 @@ void coefficient_slopes(const S& t2, const RotationCoefficients<S>& k, S& db, S&
   }
 }
 
-// I + alpha [r]x + beta [r]x^2, with [r]x^2 = r r' - |r|^2 I.
+// I + alpha [r]x + beta [r]x^2, with [r]x^2 = r r' - |r|^2 I (entries written out: the
+// symmetric part's products once each).
 template <typename S>
 Mat3<S> polynomial(const Vec3<S>& r, const S& r2, const S& alpha, const S& beta) {
+  const S d = 1.0 - beta * r2;
+  const S b0 = beta * r(0), b1 = beta * r(1);
+  const S s01 = b0 * r(1), s02 = b0 * r(2), s12 = b1 * r(2);
+  const S a0 = alpha * r(0), a1 = alpha * r(1), a2 = alpha * r(2);
   Mat3<S> M;
-  for (int j = 0; j < 3; ++j) {
-    for (int i = 0; i < 3; ++i) M(i, j) = beta * r(i) * r(j);
-    M(j, j) += 1.0 - beta * r2;
-  }
-  M(0, 1) -= alpha * r(2);
-  M(0, 2) += alpha * r(1);
-  M(1, 0) += alpha * r(2);
-  M(1, 2) -= alpha * r(0);
-  M(2, 0) -= alpha * r(1);
-  M(2, 1) += alpha * r(0);
+  M << b0 * r(0) + d, s01 - a2, s02 + a1,  //
+      s01 + a2, b1 * r(1) + d, s12 - a0,   //
+      s02 - a1, s12 + a0, beta * r(2) * r(2) + d;
   return M;
 }
 
