@@ -86,5 +86,29 @@ TEST(Needle, TronMeetsTheObjectiveAndSparsityBar) {
   EXPECT_GE(zeros, 90);
 }
 
+// DDP (the closed-form curvature in the backward pass) and Gauss-Newton minimise the same
+// smoothed problem (the first dual update's, solved to a tight tolerance from the task's
+// solution, so that both stay in its basin) to the same stationary point: the curvature
+// changes the path, not the answer, and DDP needs fewer iterations for it.
+TEST(Needle, DdpAndGaussNewtonReachTheSameInnerSolution) {
+  NeedleTask task;
+  const ocp::Problem problem = task.problem();
+  const ocp::ControlTrajectory start =
+      solvers::TronIlqr(problem, task.tron_options()).solve(task.initial_controls()).u;
+  task.iterations = 1;
+  task.tron_max_inner_iterations = 2000;
+  task.tron_inner_tolerance = 1e-9;
+  solvers::TronIlqrOptions ddp_options = task.tron_options();
+  ddp_options.second_order_from_iteration = 1;
+  solvers::TronIlqrOptions gn_options = ddp_options;
+  gn_options.inner.second_order_dynamics = false;
+  ASSERT_TRUE(ddp_options.inner.second_order_dynamics);
+  const solvers::TrajectoryResult ddp = solvers::TronIlqr(problem, ddp_options).solve(start);
+  const solvers::TrajectoryResult gn = solvers::TronIlqr(problem, gn_options).solve(start);
+  EXPECT_LT(ddp.inner_iterations, gn.inner_iterations);
+  EXPECT_NEAR(ddp.objective, gn.objective, 1e-8 * gn.objective);
+  EXPECT_LT((ddp.u - gn.u).lpNorm<Eigen::Infinity>(), 1e-5);
+}
+
 }  // namespace
 }  // namespace tron::experiments
