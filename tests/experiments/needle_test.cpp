@@ -9,6 +9,9 @@
 #include <random>
 
 #include "task_checks.hpp"
+#include "tron/ocp/dual_weights.hpp"
+#include "tron/solvers/ilqr.hpp"
+#include "tron/solvers/smoothed_objective.hpp"
 
 namespace tron::experiments {
 namespace {
@@ -87,27 +90,39 @@ TEST(Needle, TronMeetsTheObjectiveAndSparsityBar) {
 }
 
 // DDP (the closed-form curvature in the backward pass) and Gauss-Newton minimise the same
-// smoothed problem (the first dual update's, solved to a tight tolerance from the task's
-// solution, so that both stay in its basin) to the same stationary point: the curvature
-// changes the path, not the answer, and DDP needs fewer iterations for it.
+// smoothed problem (uniform duals, eta 0.2, from the task's solution so that both stay in one
+// basin) to the same stationary point: the curvature changes the path, not the answer, and
+// DDP needs fewer iterations for it.
 TEST(Needle, DdpAndGaussNewtonReachTheSameInnerSolution) {
-  NeedleTask task;
+  const NeedleTask task;
   const ocp::Problem problem = task.problem();
   const ocp::ControlTrajectory start =
       solvers::TronIlqr(problem, task.tron_options()).solve(task.initial_controls()).u;
-  task.iterations = 1;
-  task.tron_max_inner_iterations = 2000;
-  task.tron_inner_tolerance = 1e-9;
-  solvers::TronIlqrOptions ddp_options = task.tron_options();
-  ddp_options.second_order_from_iteration = 1;
-  solvers::TronIlqrOptions gn_options = ddp_options;
-  gn_options.inner.second_order_dynamics = false;
-  ASSERT_TRUE(ddp_options.inner.second_order_dynamics);
-  const solvers::TrajectoryResult ddp = solvers::TronIlqr(problem, ddp_options).solve(start);
-  const solvers::TrajectoryResult gn = solvers::TronIlqr(problem, gn_options).solve(start);
-  EXPECT_LT(ddp.inner_iterations, gn.inner_iterations);
-  EXPECT_NEAR(ddp.objective, gn.objective, 1e-8 * gn.objective);
-  EXPECT_LT((ddp.u - gn.u).lpNorm<Eigen::Infinity>(), 1e-5);
+  const ocp::DualWeights duals(problem);
+  solvers::SmoothedObjective smoothed(problem, duals, 0.2);
+  const auto minimise = [&](bool ddp, ocp::ControlTrajectory& u, double* value) {
+    solvers::IlqrOptions options;
+    options.second_order_dynamics = ddp;
+    solvers::Ilqr ilqr(problem, smoothed, options);
+    ocp::StateTrajectory x;
+    double gradient = 0.0;
+    core::Status status = core::Status::kNotRun;
+    const int iterations = ilqr.minimize(u, x, 1e-8, 5000, &gradient, &status);
+    EXPECT_EQ(status, core::Status::kConverged) << "ddp " << ddp;
+    // DDP converges superlinearly to the tolerance; Gauss-Newton, linear, stalls (relative
+    // decrease at rounding level) a little above it.
+    EXPECT_LE(gradient, ddp ? 1e-8 : 1e-5) << "ddp " << ddp;
+    *value = ilqr.last_objective();
+    return iterations;
+  };
+  ocp::ControlTrajectory u_ddp = start, u_gn = start;
+  double value_ddp = 0.0, value_gn = 0.0;
+  const int ddp_iterations = minimise(true, u_ddp, &value_ddp);
+  const int gn_iterations = minimise(false, u_gn, &value_gn);
+  EXPECT_GT((u_ddp - start).lpNorm<Eigen::Infinity>(), 1e-3);  // a different problem's point
+  EXPECT_LT(ddp_iterations, gn_iterations);
+  EXPECT_NEAR(value_ddp, value_gn, 1e-10 * std::abs(value_gn));
+  EXPECT_LT((u_ddp - u_gn).lpNorm<Eigen::Infinity>(), 1e-4);
 }
 
 }  // namespace
