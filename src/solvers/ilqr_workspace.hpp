@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <limits>
 #include <type_traits>
@@ -51,8 +52,20 @@ struct IlqrRun {
   double objective = std::numeric_limits<double>::quiet_NaN();
   double true_objective = std::numeric_limits<double>::quiet_NaN();  ///< when recorded
   core::Status status = core::Status::kNotRun;
+  /// Why the run stopped; written only when the run records (a recorder is given): minimize()
+  /// reports the status alone, and formatting the text cost more than a derivative step.
   char reason[200] = {0};
 };
+
+/// Writes `out.reason` (printf format) when `wanted`.
+[[gnu::format(printf, 3, 4)]] inline void explain(IlqrRun& out, bool wanted, const char* format,
+                                                  ...) {
+  if (!wanted) return;
+  std::va_list args;
+  va_start(args, format);
+  std::vsnprintf(out.reason, sizeof(out.reason), format, args);
+  va_end(args);
+}
 
 /// Size-erased interface of the workspace.
 class IlqrWorkspace {
@@ -292,14 +305,14 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     out.objective = J;
     if (!std::isfinite(J) || !rollout_finite(x)) {
       out.status = core::Status::kNumericalError;
-      std::snprintf(out.reason, sizeof(out.reason),
+      explain(out, recorder != nullptr,
                     "the rollout of the initial controls is not finite");
       return out;
     }
     out.gradient_norm = gnorm;
     if (!std::isfinite(gnorm)) {
       out.status = core::Status::kNumericalError;
-      std::snprintf(out.reason, sizeof(out.reason),
+      explain(out, recorder != nullptr,
                     "the derivatives at the initial controls are not finite");
       return out;
     }
@@ -315,20 +328,20 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     while (true) {
       if (gnorm <= gradient_tolerance) {
         out.status = core::Status::kConverged;
-        std::snprintf(out.reason, sizeof(out.reason), "gradient inf-norm %.3e <= %.3e", gnorm,
+        explain(out, recorder != nullptr, "gradient inf-norm %.3e <= %.3e", gnorm,
                       gradient_tolerance);
         break;
       }
       if (it >= max_iterations) {
         out.status = core::Status::kMaxIterations;
-        std::snprintf(out.reason, sizeof(out.reason),
+        explain(out, recorder != nullptr,
                       "%d iterations done; gradient inf-norm %.3e > %.3e", it, gnorm,
                       gradient_tolerance);
         break;
       }
       if (seconds_since(start) >= time_limit_s) {
         out.status = core::Status::kTimeLimit;
-        std::snprintf(out.reason, sizeof(out.reason),
+        explain(out, recorder != nullptr,
                       "time limit %.3g s reached after %d iterations", time_limit_s, it);
         break;
       }
@@ -345,7 +358,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       ++counters.iterations;
       if (!ok) {
         out.status = core::Status::kLineSearchFailed;
-        std::snprintf(out.reason, sizeof(out.reason),
+        explain(out, recorder != nullptr,
                       "Quu + mu I is not positive definite for mu up to %.3g",
                       options_.regularization_max);
         mu = options_.regularization_max;
@@ -359,7 +372,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         // Gauss-Newton step if it does not increase the objective beyond rounding noise.
         if (small_steps >= kStallLimit) {
           out.status = core::Status::kConverged;
-          std::snprintf(out.reason, sizeof(out.reason),
+          explain(out, recorder != nullptr,
                         "predicted decrease %.3e <= %.1e * |objective|", predicted,
                         options_.relative_decrease_tolerance);
           break;
@@ -403,7 +416,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       if (polish && !accepted && any_finite) {
         counters.times.line_search_s += seconds_since(ls_start);
         out.status = core::Status::kConverged;
-        std::snprintf(out.reason, sizeof(out.reason),
+        explain(out, recorder != nullptr,
                       "predicted decrease %.3e <= %.1e * |objective| and the full step does not "
                       "decrease it further",
                       predicted, options_.relative_decrease_tolerance);
@@ -416,7 +429,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         mu = std::max(options_.regularization_min, mu * options_.regularization_increase);
         if (!any_finite) {
           out.status = core::Status::kNumericalError;
-          std::snprintf(out.reason, sizeof(out.reason),
+          explain(out, recorder != nullptr,
                         "every trial rollout down to step %.3e is not finite; returning the "
                         "last finite iterate",
                         alpha / options_.backtrack);
@@ -424,7 +437,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         }
         if (mu > options_.regularization_max) {
           out.status = core::Status::kLineSearchFailed;
-          std::snprintf(out.reason, sizeof(out.reason),
+          explain(out, recorder != nullptr,
                         "no step decreased the objective (mu = %.3g > regularization_max)", mu);
           mu = options_.regularization_max;
           break;
@@ -434,7 +447,9 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       // Accept. Speculate on the next full step when this one was taken and decreased the
       // objective by at least half of what the model predicted (the model is then good).
       speculate_ = ls_this_iteration == 1 && J - J_trial >= 0.5 * predicted;
-      const double step = (u_trial_ - u).cwiseAbs().maxCoeff();
+      // The step's inf-norm goes only into the iteration record.
+      const double step =
+          recorder != nullptr ? (u_trial_ - u).cwiseAbs().maxCoeff() : 0.0;
       const double decrease = J - J_trial;
       const double J_old = J;
       u = u_trial_;
@@ -455,7 +470,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       out.gradient_norm = gnorm;
       if (!std::isfinite(gnorm)) {
         out.status = core::Status::kNumericalError;
-        std::snprintf(out.reason, sizeof(out.reason),
+        explain(out, recorder != nullptr,
                       "the derivatives at iteration %d are not finite", it);
         break;
       }
@@ -466,7 +481,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         ++small_steps;
         if (small_steps >= kStallLimit && !polish) {
           out.status = core::Status::kConverged;
-          std::snprintf(out.reason, sizeof(out.reason),
+          explain(out, recorder != nullptr,
                         "relative decrease %.3e <= %.1e in %d consecutive steps",
                         decrease / std::max(std::abs(J_old), 1e-300),
                         options_.relative_decrease_tolerance, kStallLimit);
