@@ -17,8 +17,9 @@ SmoothedObjective::SmoothedObjective(const ocp::Problem& problem,
                                      double eta)
     : problem_(&problem),
       table_(problem),
-      stage_quadratic_(problem.stage_cost().smooth()),
-      terminal_quadratic_(problem.terminal_cost().smooth()),
+      stage_quadratic_(dynamic_cast<const ocp::QuadraticCost*>(problem.stage_cost().smooth())),
+      terminal_quadratic_(
+          dynamic_cast<const ocp::QuadraticCost*>(problem.terminal_cost().smooth())),
       log_theta_offset_(problem.horizon() + 1, 0),
       all_abs_(problem.horizon() + 1, 0),
       duals_(&duals),
@@ -257,13 +258,13 @@ double SmoothedObjective::evaluate(int t,
   const ocp::Cost& cost = t < problem_->horizon() ? problem_->stage_cost()
                                                   : problem_->terminal_cost();
   const int m = static_cast<int>(u.size());  // 0 at the terminal step
-  const detail::QuadraticPart& quadratic =
+  const ocp::QuadraticCost* quadratic =
       t < problem_->horizon() ? stage_quadratic_ : terminal_quadratic_;
   double total = 0.0;
-  if (quadratic.active()) {
+  if (quadratic != nullptr) {
     // Writes lx, lu and (with `hessians`) its constant Hessian: no zeroing. Without
     // `hessians` lxx, lux, luu are scratch (StageObjective::gradient) and stay untouched.
-    total = quadratic.evaluate(t, x, u, lx, lu, lxx, lux, luu, hessians);
+    total = quadratic->write_derivatives(t, x, u, lx, lu, lxx, lux, luu, hessians);
   } else {
     detail::set_zero(lx);
     detail::set_zero(lu);

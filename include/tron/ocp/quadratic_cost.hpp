@@ -30,7 +30,8 @@ namespace tron::ocp {
 ///   auto stage = std::make_unique<QuadraticCost>(Q, R);
 ///   stage->set_state_reference(x_refs);   // n x T: column t is the reference at step t
 /// \endcode
-/// value() and add_derivatives() allocate nothing (O(n^2 + m^2 + nm) flops).
+/// value(), add_derivatives() and write_derivatives() allocate nothing (O(n^2 + m^2 + nm)
+/// flops).
 class QuadraticCost final : public SmoothCost {
  public:
   /// How Q and R are applied (detected at construction): skipped, diagonal or dense.
@@ -67,6 +68,24 @@ class QuadraticCost final : public SmoothCost {
                          Eigen::Ref<Eigen::MatrixXd> lux,
                          Eigen::Ref<Eigen::MatrixXd> luu) const override;
 
+  /// add_derivatives for blocks that hold nothing yet: lx, lu are overwritten with the gradient
+  /// and, with `hessians`, lxx, lux, luu with the Hessian blocks 2 s Q, 2 s N, 2 s R, which are
+  /// constant and so copied from a cache kept here (set_cross and set_scale renew it), not
+  /// zeroed and re-added; without `hessians` lxx, lux, luu are left as they are. A cost without
+  /// R (m = 0) accepts a control of any size m_t, giving lu = 0 (and lux, luu = 0). Returns
+  /// f_t(x, u). The solvers' objectives call this at every step of every iteration
+  /// (solvers::SmoothedObjective); it sums each (M d)_j in index order, so its last bits may
+  /// differ from add_derivatives' for a dense Q, R or N.
+  double write_derivatives(int t,
+                           const Eigen::Ref<const Eigen::VectorXd>& x,
+                           const Eigen::Ref<const Eigen::VectorXd>& u,
+                           Eigen::Ref<Eigen::VectorXd> lx,
+                           Eigen::Ref<Eigen::VectorXd> lu,
+                           Eigen::Ref<Eigen::MatrixXd> lxx,
+                           Eigen::Ref<Eigen::MatrixXd> lux,
+                           Eigen::Ref<Eigen::MatrixXd> luu,
+                           bool hessians) const;
+
   bool is_convex_quadratic() const override { return convex_; }
 
   [[nodiscard]] std::string validate(int state_dim, int control_dim, int last_step) const override;
@@ -89,9 +108,22 @@ class QuadraticCost final : public SmoothCost {
   double scale() const { return scale_; }
 
  private:
-  void update_convexity();
+  // The Hessian cache and the convexity flag, after a change of Q, R, N or the scale.
+  void update_curvature();
+  // The body of add_derivatives (kWrite false; `hessians` is then true) and write_derivatives.
+  template <bool kWrite>
+  double derivatives(int t,
+                     const Eigen::Ref<const Eigen::VectorXd>& x,
+                     const Eigen::Ref<const Eigen::VectorXd>& u,
+                     Eigen::Ref<Eigen::VectorXd> lx,
+                     Eigen::Ref<Eigen::VectorXd> lu,
+                     Eigen::Ref<Eigen::MatrixXd> lxx,
+                     Eigen::Ref<Eigen::MatrixXd> lux,
+                     Eigen::Ref<Eigen::MatrixXd> luu,
+                     bool hessians) const;
 
   Eigen::MatrixXd Q_, R_, N_;
+  Eigen::MatrixXd hxx_, hux_, huu_;  // 2 s Q, 2 s N, 2 s R (zero where Q, N or R is zero)
   Eigen::MatrixXd x_ref_, u_ref_;
   Eigen::VectorXd q_, r_;
   double scale_ = 1.0;

@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "tron/ocp/dual_weights.hpp"
-#include "tron/solvers/detail/quadratic_part.hpp"
 #include "tron/solvers/detail/term_table.hpp"
 #include "tron/ocp/problem.hpp"
+#include "tron/ocp/quadratic_cost.hpp"
 #include "tron/solvers/stage_objective.hpp"
 
 namespace tron::solvers {
@@ -53,8 +53,8 @@ class SmoothedObjective final : public StageObjectiveWithGradient {
 
   const ocp::Problem* problem_;
   detail::TermTable table_;
-  detail::QuadraticPart stage_quadratic_;     // active when the smooth part is a QuadraticCost
-  detail::QuadraticPart terminal_quadratic_;
+  const ocp::QuadraticCost* stage_quadratic_;  // the smooth part when it is a QuadraticCost
+  const ocp::QuadraticCost* terminal_quadratic_;
   std::vector<Eigen::Index> log_theta_offset_;  // T+1: step t's first log theta in duals.flat()
   std::vector<char> all_abs_;                   // T+1: step t has only |a u_i| terms
   const ocp::DualWeights* duals_;
