@@ -265,11 +265,11 @@ template <bool kWrite>
 inline double QuadraticCost::derivatives(int t,
                                          const Eigen::Ref<const Eigen::VectorXd>& x,
                                          const Eigen::Ref<const Eigen::VectorXd>& u,
-                                         Eigen::Ref<Eigen::VectorXd> lx,
-                                         Eigen::Ref<Eigen::VectorXd> lu,
-                                         Eigen::Ref<Eigen::MatrixXd> lxx,
-                                         Eigen::Ref<Eigen::MatrixXd> lux,
-                                         Eigen::Ref<Eigen::MatrixXd> luu,
+                                         Eigen::Ref<Eigen::VectorXd>& lx,
+                                         Eigen::Ref<Eigen::VectorXd>& lu,
+                                         Eigen::Ref<Eigen::MatrixXd>& lxx,
+                                         Eigen::Ref<Eigen::MatrixXd>& lux,
+                                         Eigen::Ref<Eigen::MatrixXd>& luu,
                                          bool hessians) const {
   constexpr Update kUpdate = kWrite ? Update::kWrite : Update::kAdd;
   const Eigen::Index n = Q_.rows(), m = R_.rows();

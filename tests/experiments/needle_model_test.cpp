@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <random>
+#include <string>
 
 #include "experiments/needle.hpp"
 #include "tron/ocp/autodiff.hpp"
@@ -87,6 +88,60 @@ std::vector<std::pair<Eigen::Matrix<double, 6, 1>, Eigen::Vector3d>> sample_poin
   return points;
 }
 
+// fx, fu (the Jacobians of the step at (x, u)) against central differences of the step.
+void expect_jacobians_match_differences(const NeedleModel& model,
+                                        const Eigen::Matrix<double, 6, 1>& x,
+                                        const Eigen::Vector3d& u,
+                                        const Eigen::MatrixXd& fx,
+                                        const Eigen::MatrixXd& fu) {
+  const Eigen::VectorXd xd = x, ud = u;
+  auto fx_check = testing::check_jacobian(
+      [&](const Eigen::VectorXd& xv) { return Eigen::VectorXd(step(model, xv, u)); }, fx, xd,
+      "fx");
+  auto fu_check = testing::check_jacobian(
+      [&](const Eigen::VectorXd& uv) { return Eigen::VectorXd(step(model, x, uv)); }, fu, ud,
+      "fu");
+  EXPECT_TRUE(fx_check.ok) << fx_check.log;
+  EXPECT_TRUE(fu_check.ok) << fu_check.log;
+}
+
+// A random multiplier lambda (entries in [-20, 20]).
+Eigen::Matrix<double, 6, 1> random_lambda(std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Eigen::Matrix<double, 6, 1> lambda;
+  for (int i = 0; i < 6; ++i) lambda(i) = 20.0 * unit(rng);
+  return lambda;
+}
+
+// The second-order term sum_i lambda_i d2F_i at (x, u) (blocks hxx, hux, huu) against central
+// differences of J(z)' lambda, J = [fx fu] the analytic Jacobians.
+void expect_second_order_matches_differences(const NeedleModel& model,
+                                             const Eigen::Matrix<double, 6, 1>& x,
+                                             const Eigen::Vector3d& u,
+                                             const Eigen::Matrix<double, 6, 1>& lambda,
+                                             const Eigen::Matrix<double, 6, 6>& hxx,
+                                             const Eigen::Matrix<double, 3, 6>& hux,
+                                             const Eigen::Matrix3d& huu,
+                                             const std::string& where) {
+  Eigen::Matrix<double, 9, 9> H;
+  H << hxx, hux.transpose(), hux, huu;
+  const auto gradient = [&](const Eigen::VectorXd& z) {
+    Eigen::Matrix<double, 6, 1> next;
+    Eigen::Matrix<double, 6, 6> fx;
+    Eigen::Matrix<double, 6, 3> fu;
+    model.linearize(z.head<6>(), z.tail<3>(), next, fx, fu);
+    Eigen::VectorXd g(9);
+    g << fx.transpose() * lambda, fu.transpose() * lambda;
+    return g;
+  };
+  Eigen::VectorXd z(9);
+  z << x, u;
+  testing::DerivativeCheckOptions options;
+  options.tolerance = 1e-6;
+  auto check = testing::check_hessian_from_gradient(gradient, H, z, "lambda'F", options);
+  EXPECT_TRUE(check.ok) << where << "\n" << check.log;
+}
+
 TEST(NeedleModel, StepEqualsMatrixExponentialOfTheTwist) {
   const NeedleModel model;
   for (const auto& [x, u] : sample_points()) {
@@ -121,15 +176,7 @@ TEST(NeedleModel, JacobiansMatchCentralDifferences) {
     Eigen::MatrixXd fx(6, 6), fu(6, 3);
     dynamics.linearize(0, x, u, next, fx, fu);
     EXPECT_LT((next - step(model, x, u)).norm(), 1e-15);
-    const Eigen::VectorXd xd = x, ud = u;
-    auto fx_check = testing::check_jacobian(
-        [&](const Eigen::VectorXd& xv) { return Eigen::VectorXd(step(model, xv, u)); }, fx, xd,
-        "fx");
-    auto fu_check = testing::check_jacobian(
-        [&](const Eigen::VectorXd& uv) { return Eigen::VectorXd(step(model, x, uv)); }, fu, ud,
-        "fu");
-    EXPECT_TRUE(fx_check.ok) << fx_check.log;
-    EXPECT_TRUE(fu_check.ok) << fu_check.log;
+    expect_jacobians_match_differences(model, x, u, fx, fu);
   }
 }
 
@@ -166,15 +213,7 @@ TEST(NeedleModel, AnalyticJacobiansMatchDifferencesAndAutodiff) {
         << "x = " << xp.transpose() << ", u = " << up.transpose() << "\n" << fx << "\n" << fx_ad;
     EXPECT_LT((fu - fu_ad).lpNorm<Eigen::Infinity>(), 1e-11 * scale)
         << "x = " << xp.transpose() << ", u = " << up.transpose() << "\n" << fu << "\n" << fu_ad;
-    const Eigen::VectorXd xd = xp, ud = up;
-    auto fx_check = testing::check_jacobian(
-        [&](const Eigen::VectorXd& xv) { return Eigen::VectorXd(step(model, xv, up)); }, fx, xd,
-        "fx");
-    auto fu_check = testing::check_jacobian(
-        [&](const Eigen::VectorXd& uv) { return Eigen::VectorXd(step(model, xp, uv)); }, fu, ud,
-        "fu");
-    EXPECT_TRUE(fx_check.ok) << fx_check.log;
-    EXPECT_TRUE(fu_check.ok) << fu_check.log;
+    expect_jacobians_match_differences(model, xp, up, fx, fu);
     ++compared;
   }
   EXPECT_EQ(compared, 26);
@@ -184,33 +223,15 @@ TEST(NeedleModel, AnalyticJacobiansMatchDifferencesAndAutodiff) {
 TEST(NeedleModel, SecondOrderTermMatchesDifferencesOfTheJacobians) {
   const NeedleModel model;
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   int compared = 0;
   for (const auto& [x, u] : sample_points()) {
-    Eigen::Matrix<double, 6, 1> lambda;
-    for (int i = 0; i < 6; ++i) lambda(i) = 20.0 * unit(rng);
+    const Eigen::Matrix<double, 6, 1> lambda = random_lambda(rng);
     Eigen::Matrix<double, 6, 6> hxx = Eigen::Matrix<double, 6, 6>::Identity();
     Eigen::Matrix<double, 3, 6> hux = Eigen::Matrix<double, 3, 6>::Zero();
     Eigen::Matrix3d huu = Eigen::Matrix3d::Zero();
     model.add_second_order(x, u, lambda, hxx, hux, huu);
     hxx -= Eigen::Matrix<double, 6, 6>::Identity();  // it adds
-    Eigen::Matrix<double, 9, 9> H;
-    H << hxx, hux.transpose(), hux, huu;
-    const auto gradient = [&](const Eigen::VectorXd& z) {
-      Eigen::Matrix<double, 6, 1> next;
-      Eigen::Matrix<double, 6, 6> fx;
-      Eigen::Matrix<double, 6, 3> fu;
-      model.linearize(z.head<6>(), z.tail<3>(), next, fx, fu);
-      Eigen::VectorXd g(9);
-      g << fx.transpose() * lambda, fu.transpose() * lambda;
-      return g;
-    };
-    Eigen::VectorXd z(9);
-    z << x, u;
-    testing::DerivativeCheckOptions options;
-    options.tolerance = 1e-6;
-    auto check = testing::check_hessian_from_gradient(gradient, H, z, "lambda'F", options);
-    EXPECT_TRUE(check.ok) << check.log;
+    expect_second_order_matches_differences(model, x, u, lambda, hxx, hux, huu, "");
     ++compared;
   }
   EXPECT_EQ(compared, 22);
@@ -242,11 +263,9 @@ TEST(NeedleModel, AnalyticSecondOrderMatchesReferenceAndDifferences) {
   x.tail<3>() << 2.0, -2.0, 1.5;
   points.push_back({x, Eigen::Vector3d(1.5, 10.0, -3.0)});
   std::mt19937 rng(13);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   int compared = 0;
   for (const auto& [xp, up] : points) {
-    Eigen::Matrix<double, 6, 1> lambda;
-    for (int i = 0; i < 6; ++i) lambda(i) = 20.0 * unit(rng);
+    const Eigen::Matrix<double, 6, 1> lambda = random_lambda(rng);
     Eigen::Matrix<double, 6, 6> hxx = Eigen::Matrix<double, 6, 6>::Identity(), hxx_ref = hxx;
     Eigen::Matrix<double, 3, 6> hux = Eigen::Matrix<double, 3, 6>::Constant(2.0), hux_ref = hux;
     Eigen::Matrix3d huu = Eigen::Matrix3d::Constant(-1.0), huu_ref = huu;
@@ -271,23 +290,7 @@ TEST(NeedleModel, AnalyticSecondOrderMatchesReferenceAndDifferences) {
     hxx -= Eigen::Matrix<double, 6, 6>::Identity();
     hux -= Eigen::Matrix<double, 3, 6>::Constant(2.0);
     huu -= Eigen::Matrix3d::Constant(-1.0);
-    Eigen::Matrix<double, 9, 9> H;
-    H << hxx, hux.transpose(), hux, huu;
-    const auto gradient = [&](const Eigen::VectorXd& z) {
-      Eigen::Matrix<double, 6, 1> next;
-      Eigen::Matrix<double, 6, 6> fx;
-      Eigen::Matrix<double, 6, 3> fu;
-      model.linearize(z.head<6>(), z.tail<3>(), next, fx, fu);
-      Eigen::VectorXd g(9);
-      g << fx.transpose() * lambda, fu.transpose() * lambda;
-      return g;
-    };
-    Eigen::VectorXd z(9);
-    z << xp, up;
-    testing::DerivativeCheckOptions options;
-    options.tolerance = 1e-6;
-    auto check = testing::check_hessian_from_gradient(gradient, H, z, "lambda'F", options);
-    EXPECT_TRUE(check.ok) << where << "\n" << check.log;
+    expect_second_order_matches_differences(model, xp, up, lambda, hxx, hux, huu, where);
 
     // Through the Dynamics interface, into runtime-size blocks (added to what is there).
     Eigen::MatrixXd qxx = Eigen::MatrixXd::Ones(6, 6), qux = Eigen::MatrixXd::Ones(3, 6),

@@ -56,7 +56,8 @@ Derivatives closed_form(const QuadraticCost& c, int t, const Eigen::VectorXd& x,
 }
 
 // add_derivatives on zeroed blocks (the general path of the solvers' objectives).
-Derivatives added(const QuadraticCost& c, int t, const Eigen::VectorXd& x, const Eigen::VectorXd& u) {
+Derivatives added(const QuadraticCost& c, int t, const Eigen::VectorXd& x,
+                  const Eigen::VectorXd& u) {
   const Eigen::Index n = x.size(), mu = u.size();
   Derivatives r;
   r.lx = Eigen::VectorXd::Zero(n);
@@ -69,8 +70,8 @@ Derivatives added(const QuadraticCost& c, int t, const Eigen::VectorXd& x, const
 }
 
 // write_derivatives into blocks pre-filled with 9 (they must not be added to).
-Derivatives written(const QuadraticCost& c, int t, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                    bool hessians) {
+Derivatives written(const QuadraticCost& c, int t, const Eigen::VectorXd& x,
+                    const Eigen::VectorXd& u, bool hessians) {
   const Eigen::Index n = x.size(), mu = u.size();
   Derivatives r;
   r.lx = Eigen::VectorXd::Constant(n, 9.0);

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
-// DDP (IlqrOptions::second_order_dynamics): on a unicycle whose second derivatives are written
-// out here (checked against central differences of its Jacobians), DDP and Gauss-Newton iLQR
-// reach the same stationary point (gradient checked by central differences of the rolled-out
-// objective), DDP in fewer iterations and with quadratic convergence at the end; the option
-// off is Gauss-Newton bit for bit; no accepted step increases the objective; dynamics without
-// second derivatives are refused; TRON passes the option to its inner iLQR.
+// DDP (IlqrOptions::second_order_dynamics): on a unicycle with its second derivatives written
+// out (test::TestUnicycle in solvers/test_models.hpp, checked here against central differences
+// of its Jacobians), DDP and Gauss-Newton iLQR reach the same stationary point (gradient checked
+// by central differences of the rolled-out objective), DDP in fewer iterations and with
+// quadratic convergence at the end; the option off is Gauss-Newton bit for bit; no accepted
+// step increases the objective; dynamics without second derivatives are refused; TRON passes
+// the option to its inner iLQR.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,55 +24,7 @@
 namespace tron::solvers {
 namespace {
 
-/// Unicycle (px, py, heading) with controls (speed, turn rate), explicit Euler, plus `pad`
-/// decoupled states z' = 0.9 z (so that the runtime-size solver code runs too), with its
-/// second derivatives: d2px'/dh2 = -dt v cos h, d2px'/dh dv = -dt sin h,
-/// d2py'/dh2 = -dt v sin h, d2py'/dh dv = dt cos h, everything else 0.
-class CurvedUnicycle final : public ocp::Dynamics {
- public:
-  CurvedUnicycle(double dt, int pad, bool second_order = true)
-      : dt_(dt), pad_(pad), second_order_(second_order) {}
-  int state_dim() const override { return 3 + pad_; }
-  int control_dim() const override { return 2; }
-  void step(int, const Eigen::Ref<const Eigen::VectorXd>& x,
-            const Eigen::Ref<const Eigen::VectorXd>& u,
-            Eigen::Ref<Eigen::VectorXd> x_next) const override {
-    x_next[0] = x[0] + dt_ * u[0] * std::cos(x[2]);
-    x_next[1] = x[1] + dt_ * u[0] * std::sin(x[2]);
-    x_next[2] = x[2] + dt_ * u[1];
-    for (int i = 3; i < 3 + pad_; ++i) x_next[i] = 0.9 * x[i];
-  }
-  void linearize(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
-                 const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> x_next,
-                 Eigen::Ref<Eigen::MatrixXd> fx, Eigen::Ref<Eigen::MatrixXd> fu) const override {
-    step(t, x, u, x_next);
-    fx.setIdentity();
-    for (int i = 3; i < 3 + pad_; ++i) fx(i, i) = 0.9;
-    fx(0, 2) = -dt_ * u[0] * std::sin(x[2]);
-    fx(1, 2) = dt_ * u[0] * std::cos(x[2]);
-    fu.setZero();
-    fu(0, 0) = dt_ * std::cos(x[2]);
-    fu(1, 0) = dt_ * std::sin(x[2]);
-    fu(2, 1) = dt_;
-  }
-  bool has_second_order() const override { return second_order_; }
-  void add_second_order(int, const Eigen::Ref<const Eigen::VectorXd>& x,
-                        const Eigen::Ref<const Eigen::VectorXd>& u,
-                        const Eigen::Ref<const Eigen::VectorXd>& w, Eigen::Ref<Eigen::MatrixXd> qxx,
-                        Eigen::Ref<Eigen::MatrixXd> qux, Eigen::Ref<Eigen::MatrixXd>) const override {
-    const double c = std::cos(x[2]), s = std::sin(x[2]);
-    qxx(2, 2) += -dt_ * u[0] * (w[0] * c + w[1] * s);
-    qux(0, 2) += dt_ * (-w[0] * s + w[1] * c);
-  }
-  std::unique_ptr<ocp::Dynamics> clone() const override {
-    return std::make_unique<CurvedUnicycle>(*this);
-  }
-
- private:
-  double dt_;
-  int pad_;
-  bool second_order_;
-};
+using test::TestUnicycle;  // (dt, pad, second_order)
 
 constexpr int kT = 40;
 constexpr double kDt = 0.1;
@@ -96,7 +49,7 @@ ocp::Problem unicycle_problem(int pad, bool second_order, double terminal_weight
       std::make_unique<test::TestQuadratic>(HT, -HT * goal, 0.5 * goal.dot(HT * goal)));
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n);
   for (int i = 3; i < n; ++i) x0(i) = 1.0;
-  return ocp::Problem(kT, x0, std::make_unique<CurvedUnicycle>(kDt, pad, second_order),
+  return ocp::Problem(kT, x0, std::make_unique<TestUnicycle>(kDt, pad, second_order),
                       std::move(stage), std::move(terminal));
 }
 
@@ -126,7 +79,7 @@ double numeric_gradient_norm(const ocp::Problem& problem, const ocp::ControlTraj
 }
 
 TEST(DdpModel, SecondOrderTermMatchesDifferencesOfTheJacobians) {
-  const CurvedUnicycle model(kDt, 2);
+  const TestUnicycle model(kDt, 2, true);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> unit(-2.0, 2.0);
   for (int trial = 0; trial < 10; ++trial) {

@@ -303,6 +303,37 @@ TEST(SmoothedObjective, HingeFastPathMatchesTheGeneralPath) {
   EXPECT_EQ(compared, 4 * 24 * 3 * 2);
 }
 
+// A horizon-2 problem on x (n), u (m) with identity dynamics, u entering every state, and
+// `term` as the only part of the stage cost.
+ocp::Problem one_term_problem(int n, int m, std::unique_ptr<ocp::MaxTerm> term) {
+  ocp::Cost stage, terminal;
+  stage.add_max_term(std::move(term));
+  return ocp::Problem(2, Eigen::VectorXd::Zero(n),
+                      std::make_unique<test::TestLinear>(Eigen::MatrixXd::Identity(n, n),
+                                                         Eigen::MatrixXd::Ones(n, m),
+                                                         Eigen::VectorXd::Zero(n)),
+                      std::move(stage), std::move(terminal));
+}
+
+// The smoothed hinge max(0, h) for duals log_theta and eta, from the smoothing kernel
+// core::smooth_max (which evaluates every exponential): value, weights lambda, gradient
+// lambda_h grad h and Hessian lambda_h hess h + (lambda_0 lambda_h / eta) grad h grad h'.
+struct SmoothedHinge {
+  double value = 0.0;
+  Eigen::VectorXd lambda, grad;
+  Eigen::MatrixXd hess;
+};
+
+SmoothedHinge smoothed_hinge(double h, const Eigen::VectorXd& grad_h, const Eigen::MatrixXd& hess_h,
+                             const Eigen::Ref<const Eigen::VectorXd>& log_theta, double eta) {
+  SmoothedHinge s;
+  s.lambda.resize(2);
+  s.value = core::smooth_max(Eigen::Vector2d(0.0, h), log_theta, eta, s.lambda);
+  s.grad = s.lambda[1] * grad_h;
+  s.hess = s.lambda[1] * hess_h + (s.lambda[0] * s.lambda[1] / eta) * grad_h * grad_h.transpose();
+  return s;
+}
+
 // One disc hinge alone, against closed forms from the smoothing kernel core::smooth_max (which
 // evaluates every exponential): value, gradient lambda_h grad h and Hessian
 // lambda_h hess h + (lambda_0 lambda_h / eta) grad h grad h', where grad h and hess h are
@@ -313,13 +344,7 @@ TEST(SmoothedObjective, DiscHingeMatchesTheSmoothingKernelAndDifferences) {
   const int n = 3, m = 1;
   const Eigen::Vector2d c(0.5, -1.0);
   const double R = 2.0, w = 10.0;
-  ocp::Cost stage, terminal;
-  stage.add_max_term(ocp::disc_hinge(0, 2, c, R, w));
-  const ocp::Problem problem(2, Eigen::VectorXd::Zero(n),
-                             std::make_unique<test::TestLinear>(Eigen::MatrixXd::Identity(n, n),
-                                                                Eigen::MatrixXd::Ones(n, m),
-                                                                Eigen::VectorXd::Zero(n)),
-                             std::move(stage), std::move(terminal));
+  const ocp::Problem problem = one_term_problem(n, m, ocp::disc_hinge(0, 2, c, R, w));
   ocp::DualWeights duals(problem);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> U(-4.0, 4.0);
@@ -336,9 +361,6 @@ TEST(SmoothedObjective, DiscHingeMatchesTheSmoothingKernelAndDifferences) {
       const Eigen::Vector2d d(x[0] - c[0], x[2] - c[1]);
       const double r = d.norm();
       const double h = w * (R - r);
-      Eigen::VectorXd lambda(2);
-      const double value = core::smooth_max(Eigen::Vector2d(0.0, h), duals.log_theta(0, 0), eta, lambda);
-      if (lambda[0] < 1e-300 || lambda[1] < 1e-300) ++skipped;
       Eigen::Vector3d grad_h(-w * d[0] / r, 0.0, -w * d[1] / r);
       Eigen::Matrix3d hess_h = Eigen::Matrix3d::Zero();
       const Eigen::Vector2d nrm = d / r;
@@ -347,9 +369,11 @@ TEST(SmoothedObjective, DiscHingeMatchesTheSmoothingKernelAndDifferences) {
       hess_h(0, 2) = block(0, 1);
       hess_h(2, 0) = block(1, 0);
       hess_h(2, 2) = block(1, 1);
-      const Eigen::Vector3d grad = lambda[1] * grad_h;
-      const Eigen::Matrix3d hess = lambda[1] * hess_h +
-                                   (lambda[0] * lambda[1] / eta) * grad_h * grad_h.transpose();
+      const SmoothedHinge reference = smoothed_hinge(h, grad_h, hess_h, duals.log_theta(0, 0), eta);
+      const double value = reference.value;
+      const Eigen::VectorXd& grad = reference.grad;
+      const Eigen::MatrixXd& hess = reference.hess;
+      if (reference.lambda[0] < 1e-300 || reference.lambda[1] < 1e-300) ++skipped;
       const Derivs got = derivatives_of(objective, 0, x, u, true);
       const std::string where = "eta " + std::to_string(eta) + " trial " + std::to_string(trial);
       EXPECT_NEAR(got.value, value, 1e-13 * std::max(1.0, std::abs(value))) << where;
@@ -378,13 +402,7 @@ TEST(SmoothedObjective, AffineHingeMatchesTheSmoothingKernel) {
   ax << 0.5, 0.0, -2.0;
   au << 0.0, 1.5;
   const double b = 0.3, weight = 4.0;
-  ocp::Cost stage, terminal;
-  stage.add_max_term(ocp::hinge(ax, au, b, weight));
-  const ocp::Problem problem(2, Eigen::VectorXd::Zero(n),
-                             std::make_unique<test::TestLinear>(Eigen::MatrixXd::Identity(n, n),
-                                                                Eigen::MatrixXd::Ones(n, m),
-                                                                Eigen::VectorXd::Zero(n)),
-                             std::move(stage), std::move(terminal));
+  const ocp::Problem problem = one_term_problem(n, m, ocp::hinge(ax, au, b, weight));
   ocp::DualWeights duals(problem);
   std::mt19937 rng(8);
   std::uniform_real_distribution<double> U(-3.0, 3.0);
@@ -398,10 +416,11 @@ TEST(SmoothedObjective, AffineHingeMatchesTheSmoothingKernel) {
       for (int i = 0; i < n + m; ++i) z[i] = U(rng);
       if (trial == 0) z *= 1e-9;
       const double h = a.dot(z) + weight * b;
-      Eigen::VectorXd lambda(2);
-      const double value = core::smooth_max(Eigen::Vector2d(0.0, h), duals.log_theta(1, 0), eta, lambda);
-      const Eigen::VectorXd grad = lambda[1] * a;
-      const Eigen::MatrixXd hess = (lambda[0] * lambda[1] / eta) * a * a.transpose();
+      const Eigen::MatrixXd hess_h = Eigen::MatrixXd::Zero(n + m, n + m);  // affine
+      const SmoothedHinge reference = smoothed_hinge(h, a, hess_h, duals.log_theta(1, 0), eta);
+      const double value = reference.value;
+      const Eigen::VectorXd& grad = reference.grad;
+      const Eigen::MatrixXd& hess = reference.hess;
       const Derivs got = derivatives_of(objective, 1, z.head(n), z.tail(m), true);
       EXPECT_NEAR(got.value, value, 1e-13 * std::max(1.0, std::abs(value)));
       EXPECT_LE(max_rel_diff(got.lx, grad.head(n)), 1e-13);

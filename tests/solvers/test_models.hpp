@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
 // Small, independent models for the solver tests: linear dynamics, a unicycle (analytic
-// Jacobians), quadratic costs in z = (x, u), affine max-terms, a non-affine max-term, and the
-// dense condensed form of a convex linear problem used as independent truth.
+// Jacobians and second derivatives), quadratic costs in z = (x, u), affine max-terms, a
+// non-affine max-term, and the dense condensed form of a convex linear problem used as
+// independent truth.
 #pragma once
 
 #include <Eigen/Dense>
@@ -51,11 +52,16 @@ class TestLinear final : public ocp::Dynamics {
   Eigen::VectorXd c_;
 };
 
-/// Unicycle (px, py, heading), controls (speed, turn rate), explicit Euler with step dt.
+/// Unicycle (px, py, heading), controls (speed, turn rate), explicit Euler with step dt, plus
+/// `pad` decoupled states z' = 0.9 z (so that the solvers' runtime-size code runs too). With
+/// `second_order` it offers its second derivatives (has_second_order()):
+/// d2px'/dh2 = -dt v cos h, d2px'/dh dv = -dt sin h, d2py'/dh2 = -dt v sin h,
+/// d2py'/dh dv = dt cos h, everything else 0.
 class TestUnicycle final : public ocp::Dynamics {
  public:
-  explicit TestUnicycle(double dt) : dt_(dt) {}
-  int state_dim() const override { return 3; }
+  explicit TestUnicycle(double dt, int pad = 0, bool second_order = false)
+      : dt_(dt), pad_(pad), second_order_(second_order) {}
+  int state_dim() const override { return 3 + pad_; }
   int control_dim() const override { return 2; }
   void step(int, const Eigen::Ref<const Eigen::VectorXd>& x,
             const Eigen::Ref<const Eigen::VectorXd>& u,
@@ -63,12 +69,14 @@ class TestUnicycle final : public ocp::Dynamics {
     x_next[0] = x[0] + dt_ * u[0] * std::cos(x[2]);
     x_next[1] = x[1] + dt_ * u[0] * std::sin(x[2]);
     x_next[2] = x[2] + dt_ * u[1];
+    for (int i = 3; i < 3 + pad_; ++i) x_next[i] = 0.9 * x[i];
   }
   void linearize(int t, const Eigen::Ref<const Eigen::VectorXd>& x,
                  const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> x_next,
                  Eigen::Ref<Eigen::MatrixXd> fx, Eigen::Ref<Eigen::MatrixXd> fu) const override {
     step(t, x, u, x_next);
     fx.setIdentity();
+    for (int i = 3; i < 3 + pad_; ++i) fx(i, i) = 0.9;
     fx(0, 2) = -dt_ * u[0] * std::sin(x[2]);
     fx(1, 2) = dt_ * u[0] * std::cos(x[2]);
     fu.setZero();
@@ -76,12 +84,23 @@ class TestUnicycle final : public ocp::Dynamics {
     fu(1, 0) = dt_ * std::sin(x[2]);
     fu(2, 1) = dt_;
   }
+  bool has_second_order() const override { return second_order_; }
+  void add_second_order(int, const Eigen::Ref<const Eigen::VectorXd>& x,
+                        const Eigen::Ref<const Eigen::VectorXd>& u,
+                        const Eigen::Ref<const Eigen::VectorXd>& w, Eigen::Ref<Eigen::MatrixXd> qxx,
+                        Eigen::Ref<Eigen::MatrixXd> qux, Eigen::Ref<Eigen::MatrixXd>) const override {
+    const double c = std::cos(x[2]), s = std::sin(x[2]);
+    qxx(2, 2) += -dt_ * u[0] * (w[0] * c + w[1] * s);
+    qux(0, 2) += dt_ * (-w[0] * s + w[1] * c);
+  }
   std::unique_ptr<ocp::Dynamics> clone() const override {
     return std::make_unique<TestUnicycle>(*this);
   }
 
  private:
   double dt_;
+  int pad_;
+  bool second_order_;
 };
 
 /// 1/2 z' H z + h' z + c0 with z = (x, u) (u of size 0 for a terminal cost); H PSD.

@@ -110,16 +110,17 @@ class QuadraticCost final : public SmoothCost {
  private:
   // The Hessian cache and the convexity flag, after a change of Q, R, N or the scale.
   void update_curvature();
-  // The body of add_derivatives (kWrite false; `hessians` is then true) and write_derivatives.
+  // The body of add_derivatives (kWrite false; `hessians` is then true) and write_derivatives
+  // (their own parameters by reference: no copies of the Refs).
   template <bool kWrite>
   double derivatives(int t,
                      const Eigen::Ref<const Eigen::VectorXd>& x,
                      const Eigen::Ref<const Eigen::VectorXd>& u,
-                     Eigen::Ref<Eigen::VectorXd> lx,
-                     Eigen::Ref<Eigen::VectorXd> lu,
-                     Eigen::Ref<Eigen::MatrixXd> lxx,
-                     Eigen::Ref<Eigen::MatrixXd> lux,
-                     Eigen::Ref<Eigen::MatrixXd> luu,
+                     Eigen::Ref<Eigen::VectorXd>& lx,
+                     Eigen::Ref<Eigen::VectorXd>& lu,
+                     Eigen::Ref<Eigen::MatrixXd>& lxx,
+                     Eigen::Ref<Eigen::MatrixXd>& lux,
+                     Eigen::Ref<Eigen::MatrixXd>& luu,
                      bool hessians) const;
 
   Eigen::MatrixXd Q_, R_, N_;
