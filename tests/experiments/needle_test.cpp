@@ -9,6 +9,9 @@
 #include <random>
 
 #include "task_checks.hpp"
+#include "tron/ocp/dual_weights.hpp"
+#include "tron/solvers/ilqr.hpp"
+#include "tron/solvers/smoothed_objective.hpp"
 
 namespace tron::experiments {
 namespace {
@@ -84,6 +87,42 @@ TEST(Needle, TronMeetsTheObjectiveAndSparsityBar) {
   int zeros = 0;
   for (int t = 0; t < task.horizon; ++t) zeros += std::abs(r.u(1, t)) < 1e-8;
   EXPECT_GE(zeros, 90);
+}
+
+// DDP (the closed-form curvature in the backward pass) and Gauss-Newton minimise the same
+// smoothed problem (uniform duals, eta 0.2, from the task's solution so that both stay in one
+// basin) to the same stationary point: the curvature changes the path, not the answer, and
+// DDP needs fewer iterations for it.
+TEST(Needle, DdpAndGaussNewtonReachTheSameInnerSolution) {
+  const NeedleTask task;
+  const ocp::Problem problem = task.problem();
+  const ocp::ControlTrajectory start =
+      solvers::TronIlqr(problem, task.tron_options()).solve(task.initial_controls()).u;
+  const ocp::DualWeights duals(problem);
+  solvers::SmoothedObjective smoothed(problem, duals, 0.2);
+  const auto minimise = [&](bool ddp, ocp::ControlTrajectory& u, double* value) {
+    solvers::IlqrOptions options;
+    options.second_order_dynamics = ddp;
+    solvers::Ilqr ilqr(problem, smoothed, options);
+    ocp::StateTrajectory x;
+    double gradient = 0.0;
+    core::Status status = core::Status::kNotRun;
+    const int iterations = ilqr.minimize(u, x, 1e-8, 5000, &gradient, &status);
+    EXPECT_EQ(status, core::Status::kConverged) << "ddp " << ddp;
+    // DDP converges superlinearly to the tolerance; Gauss-Newton, linear, stalls (relative
+    // decrease at rounding level) a little above it.
+    EXPECT_LE(gradient, ddp ? 1e-8 : 1e-5) << "ddp " << ddp;
+    *value = ilqr.last_objective();
+    return iterations;
+  };
+  ocp::ControlTrajectory u_ddp = start, u_gn = start;
+  double value_ddp = 0.0, value_gn = 0.0;
+  const int ddp_iterations = minimise(true, u_ddp, &value_ddp);
+  const int gn_iterations = minimise(false, u_gn, &value_gn);
+  EXPECT_GT((u_ddp - start).lpNorm<Eigen::Infinity>(), 1e-3);  // a different problem's point
+  EXPECT_LT(ddp_iterations, gn_iterations);
+  EXPECT_NEAR(value_ddp, value_gn, 1e-10 * std::abs(value_gn));
+  EXPECT_LT((u_ddp - u_gn).lpNorm<Eigen::Infinity>(), 1e-4);
 }
 
 }  // namespace
