@@ -353,6 +353,18 @@ double QuadraticCost::write_derivatives(int t,
   return derivatives<true>(t, x, u, lx, lu, lxx, lux, luu, hessians);
 }
 
+double QuadraticCost::write_derivatives_to(int t,
+                                           const Eigen::Ref<const Eigen::VectorXd>& x,
+                                           const Eigen::Ref<const Eigen::VectorXd>& u,
+                                           Eigen::Ref<Eigen::VectorXd>& lx,
+                                           Eigen::Ref<Eigen::VectorXd>& lu,
+                                           Eigen::Ref<Eigen::MatrixXd>& lxx,
+                                           Eigen::Ref<Eigen::MatrixXd>& lux,
+                                           Eigen::Ref<Eigen::MatrixXd>& luu,
+                                           bool hessians) const {
+  return derivatives<true>(t, x, u, lx, lu, lxx, lux, luu, hessians);
+}
+
 std::string QuadraticCost::validate(int state_dim, int control_dim, int last_step) const {
   if (Q_.rows() != state_dim) {
     return "QuadraticCost: Q is " + dims(Q_) + ", the state has size " + std::to_string(state_dim);

@@ -30,11 +30,11 @@ double ActivePieceObjective::value(int t,
 double ActivePieceObjective::evaluate(int t,
                                       const Eigen::Ref<const Eigen::VectorXd>& x,
                                       const Eigen::Ref<const Eigen::VectorXd>& u,
-                                      Eigen::Ref<Eigen::VectorXd> lx,
-                                      Eigen::Ref<Eigen::VectorXd> lu,
-                                      Eigen::Ref<Eigen::MatrixXd> lxx,
-                                      Eigen::Ref<Eigen::MatrixXd> lux,
-                                      Eigen::Ref<Eigen::MatrixXd> luu,
+                                      Eigen::Ref<Eigen::VectorXd>& lx,
+                                      Eigen::Ref<Eigen::VectorXd>& lu,
+                                      Eigen::Ref<Eigen::MatrixXd>& lxx,
+                                      Eigen::Ref<Eigen::MatrixXd>& lux,
+                                      Eigen::Ref<Eigen::MatrixXd>& luu,
                                       bool hessians) {
   const ocp::Cost& cost = t < problem_->horizon() ? problem_->stage_cost()
                                                   : problem_->terminal_cost();

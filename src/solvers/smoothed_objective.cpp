@@ -249,11 +249,11 @@ double SmoothedObjective::value(int t,
 double SmoothedObjective::evaluate(int t,
                                    const Eigen::Ref<const Eigen::VectorXd>& x,
                                    const Eigen::Ref<const Eigen::VectorXd>& u,
-                                   Eigen::Ref<Eigen::VectorXd> lx,
-                                   Eigen::Ref<Eigen::VectorXd> lu,
-                                   Eigen::Ref<Eigen::MatrixXd> lxx,
-                                   Eigen::Ref<Eigen::MatrixXd> lux,
-                                   Eigen::Ref<Eigen::MatrixXd> luu,
+                                   Eigen::Ref<Eigen::VectorXd>& lx,
+                                   Eigen::Ref<Eigen::VectorXd>& lu,
+                                   Eigen::Ref<Eigen::MatrixXd>& lxx,
+                                   Eigen::Ref<Eigen::MatrixXd>& lux,
+                                   Eigen::Ref<Eigen::MatrixXd>& luu,
                                    bool hessians) {
   const ocp::Cost& cost = t < problem_->horizon() ? problem_->stage_cost()
                                                   : problem_->terminal_cost();
@@ -264,7 +264,7 @@ double SmoothedObjective::evaluate(int t,
   if (quadratic != nullptr) {
     // Writes lx, lu and (with `hessians`) its constant Hessian: no zeroing. Without
     // `hessians` lxx, lux, luu are scratch (StageObjective::gradient) and stay untouched.
-    total = quadratic->write_derivatives(t, x, u, lx, lu, lxx, lux, luu, hessians);
+    total = quadratic->write_derivatives_to(t, x, u, lx, lu, lxx, lux, luu, hessians);
   } else {
     detail::set_zero(lx);
     detail::set_zero(lu);

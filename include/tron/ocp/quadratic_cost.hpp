@@ -86,6 +86,18 @@ class QuadraticCost final : public SmoothCost {
                            Eigen::Ref<Eigen::MatrixXd> luu,
                            bool hessians) const;
 
+  /// write_derivatives for a caller that holds the blocks as Refs already (an objective's own
+  /// parameters): the same results, without copying the Refs into the call.
+  double write_derivatives_to(int t,
+                              const Eigen::Ref<const Eigen::VectorXd>& x,
+                              const Eigen::Ref<const Eigen::VectorXd>& u,
+                              Eigen::Ref<Eigen::VectorXd>& lx,
+                              Eigen::Ref<Eigen::VectorXd>& lu,
+                              Eigen::Ref<Eigen::MatrixXd>& lxx,
+                              Eigen::Ref<Eigen::MatrixXd>& lux,
+                              Eigen::Ref<Eigen::MatrixXd>& luu,
+                              bool hessians) const;
+
   bool is_convex_quadratic() const override { return convex_; }
 
   [[nodiscard]] std::string validate(int state_dim, int control_dim, int last_step) const override;

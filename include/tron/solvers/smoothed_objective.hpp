@@ -44,11 +44,11 @@ class SmoothedObjective final : public StageObjectiveWithGradient {
   double evaluate(int t,
                   const Eigen::Ref<const Eigen::VectorXd>& x,
                   const Eigen::Ref<const Eigen::VectorXd>& u,
-                  Eigen::Ref<Eigen::VectorXd> lx,
-                  Eigen::Ref<Eigen::VectorXd> lu,
-                  Eigen::Ref<Eigen::MatrixXd> lxx,
-                  Eigen::Ref<Eigen::MatrixXd> lux,
-                  Eigen::Ref<Eigen::MatrixXd> luu,
+                  Eigen::Ref<Eigen::VectorXd>& lx,
+                  Eigen::Ref<Eigen::VectorXd>& lu,
+                  Eigen::Ref<Eigen::MatrixXd>& lxx,
+                  Eigen::Ref<Eigen::MatrixXd>& lux,
+                  Eigen::Ref<Eigen::MatrixXd>& luu,
                   bool hessians) override;
 
   const ocp::Problem* problem_;

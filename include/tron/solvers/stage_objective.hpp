@@ -72,15 +72,16 @@ class StageObjectiveWithGradient : public StageObjective {
   }
 
  protected:
-  /// derivatives() (hessians = true) or gradient() (false).
+  /// derivatives() (hessians = true) or gradient() (false). The blocks come by reference:
+  /// the two forwarders above pass their own Refs on without copying them.
   virtual double evaluate(int t,
                           const Eigen::Ref<const Eigen::VectorXd>& x,
                           const Eigen::Ref<const Eigen::VectorXd>& u,
-                          Eigen::Ref<Eigen::VectorXd> lx,
-                          Eigen::Ref<Eigen::VectorXd> lu,
-                          Eigen::Ref<Eigen::MatrixXd> lxx,
-                          Eigen::Ref<Eigen::MatrixXd> lux,
-                          Eigen::Ref<Eigen::MatrixXd> luu,
+                          Eigen::Ref<Eigen::VectorXd>& lx,
+                          Eigen::Ref<Eigen::VectorXd>& lu,
+                          Eigen::Ref<Eigen::MatrixXd>& lxx,
+                          Eigen::Ref<Eigen::MatrixXd>& lux,
+                          Eigen::Ref<Eigen::MatrixXd>& luu,
                           bool hessians) = 0;
 };
 
