@@ -573,8 +573,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
 
   // Evaluates the objective at step t of (x, u) (t = T: the terminal step) as `pass` says,
   // writing derivatives into `d` (and the dynamics Jacobians unless they are constant);
-  // returns s_t.
-  double evaluate_step(StageObjective& objective,
+  // returns s_t. Flattened: the read-only Refs of x_t and u_t are then built inline, where the
+  // compiler sees their empty fallback copy and drops its free(nullptr), instead of through
+  // Eigen's out-of-line constructor (together about 6 % of an iteration's instructions).
+  [[gnu::flatten]] double evaluate_step(StageObjective& objective,
                        Pass pass,
                        Derivatives& d,
                        int t,
