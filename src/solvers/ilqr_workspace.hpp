@@ -14,6 +14,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <limits>
+#include <new>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -573,36 +574,48 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
 
   // Evaluates the objective at step t of (x, u) (t = T: the terminal step) as `pass` says,
   // writing derivatives into `d` (and the dynamics Jacobians unless they are constant);
-  // returns s_t. Flattened: the read-only Refs of x_t and u_t are then built inline, where the
-  // compiler sees their empty fallback copy and drops its free(nullptr), instead of through
-  // Eigen's out-of-line constructor (together about 6 % of an iteration's instructions).
+  // returns s_t. Flattened, and x_t, u_t go to the objective through the two Refs kept in the
+  // workspace (at_x_, at_u_), re-pointed here: a Ref built per call went through Eigen's
+  // out-of-line constructor and, after the virtual call, destroyed its empty fallback copy
+  // with two free(nullptr) calls (together about 6 % of an iteration's instructions).
   [[gnu::flatten]] double evaluate_step(StageObjective& objective,
-                       Pass pass,
-                       Derivatives& d,
-                       int t,
-                       const ocp::StateTrajectory& x,
-                       const ocp::ControlTrajectory& u) {
+                                        Pass pass,
+                                        Derivatives& d,
+                                        int t,
+                                        const ocp::StateTrajectory& x,
+                                        const ocp::ControlTrajectory& u) {
+    point(at_x_, col(x, t));
     if (t == T_) {
+      point(at_u_, Eigen::Map<const Eigen::VectorXd>(no_u_.data(), 0));
       switch (pass) {
-        case Pass::kValue: return objective.value(T_, col(x, T_), no_u_);
+        case Pass::kValue: return objective.value(T_, at_x_, at_u_);
         case Pass::kGradient:
-          return objective.gradient(T_, col(x, T_), no_u_, d.lx[T_], no_lu_, d.lxx[T_], no_lux_,
+          return objective.gradient(T_, at_x_, at_u_, d.lx[T_], no_lu_, d.lxx[T_], no_lux_,
                                     no_luu_);
         case Pass::kDerivatives:
-          return objective.derivatives(T_, col(x, T_), no_u_, d.lx[T_], no_lu_, d.lxx[T_],
-                                       no_lux_, no_luu_);
+          return objective.derivatives(T_, at_x_, at_u_, d.lx[T_], no_lu_, d.lxx[T_], no_lux_,
+                                       no_luu_);
       }
     }
-    if (pass == Pass::kValue) return objective.value(t, col(x, t), col(u, t));
+    point(at_u_, col(u, t));
+    if (pass == Pass::kValue) return objective.value(t, at_x_, at_u_);
     if (!linear_) {
-      problem_.dynamics().linearize(t, col(x, t), col(u, t), x_next_, d.fx[t], d.fu[t]);
+      problem_.dynamics().linearize(t, at_x_, at_u_, x_next_, d.fx[t], d.fu[t]);
     }
     if (pass == Pass::kGradient) {
-      return objective.gradient(t, col(x, t), col(u, t), d.lx[t], d.lu[t], d.lxx[t], d.lux[t],
+      return objective.gradient(t, at_x_, at_u_, d.lx[t], d.lu[t], d.lxx[t], d.lux[t],
                                 d.luu[t]);
     }
-    return objective.derivatives(t, col(x, t), col(u, t), d.lx[t], d.lu[t], d.lxx[t], d.lux[t],
+    return objective.derivatives(t, at_x_, at_u_, d.lx[t], d.lu[t], d.lxx[t], d.lux[t],
                                  d.luu[t]);
+  }
+
+  // Points `ref` at the contiguous vector `v` by constructing it anew in place. Its previous
+  // state need not be destroyed: bound to contiguous data, a Ref<const VectorXd> never fills
+  // its fallback copy, so its destructor (run once, with the workspace) has nothing to free.
+  static void point(Eigen::Ref<const Eigen::VectorXd>& ref,
+                    const Eigen::Map<const Eigen::VectorXd>& v) {
+    ::new (static_cast<void*>(&ref)) Eigen::Ref<const Eigen::VectorXd>(v);
   }
 
   // Derivatives at (x, u) and the exact gradient dJ/du by the adjoint pass; returns its
@@ -1059,6 +1072,9 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   Eigen::MatrixXd x_trial_, u_trial_;
   Eigen::VectorXd x_next_;
   Eigen::VectorXd no_u_, no_lu_;
+  // The objective's x and u arguments in evaluate_step() (point()).
+  Eigen::Ref<const Eigen::VectorXd> at_x_{Eigen::Map<const Eigen::VectorXd>(nullptr, 0)};
+  Eigen::Ref<const Eigen::VectorXd> at_u_{Eigen::Map<const Eigen::VectorXd>(nullptr, 0)};
   Eigen::MatrixXd no_lux_, no_luu_;
   VecX Vx_;
   MatXX Vxx_;
