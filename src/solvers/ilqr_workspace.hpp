@@ -219,6 +219,8 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         Kt_steps_(kFast ? T_ : 0, MatXU::Zero(n_, m_)),
         x_trial_(n_, T_ + 1),
         u_trial_(m_, T_),
+        x_full_(n_, T_ + 1),
+        u_full_(m_, T_),
         x_next_(n_),
         no_u_(0),
         no_lu_(0),
@@ -394,14 +396,27 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       const bool hessians_next = it < max_iterations;
       bool trial_has_derivatives = false;
       const double noise = 1e3 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(J));
-      for (int ls = 0; ls < options_.max_line_search_steps; ++ls, alpha *= options_.backtrack) {
+      // Linear dynamics without control bounds: the closed-loop trial is affine in alpha,
+      // x(alpha) = x + alpha (x(1) - x) and u(alpha) = u + alpha (u(1) - u) (dx_{t+1} =
+      // (A + B K_t) dx_t + alpha B k_t from dx_0 = 0). Once the full step's trial is rejected,
+      // later trials interpolate between (x, u) and that trial (kept in x_full_, u_full_)
+      // instead of rolling out; an accepted interpolated step is rolled out again below, so
+      // that x stays a rollout of u.
+      const bool affine = linear_ && !problem_.has_control_bounds();
+      bool interpolated = false;
+      for (int ls = 0; ls < options_.max_line_search_steps; ++ls) {
+        if (ls > 0) alpha = next_step(alpha, J, J_trial);
         ++ls_this_iteration;
         ++counters.line_search_steps;
         trial_has_derivatives = ls == 0 && speculate_;
-        J_trial = trial_rollout(objective, u, x, alpha,
-                                !trial_has_derivatives ? Pass::kValue
-                                : hessians_next        ? Pass::kDerivatives
-                                                       : Pass::kGradient);
+        if (interpolated) {
+          J_trial = interpolated_value(objective, u, x, alpha);
+        } else {
+          J_trial = trial_rollout(objective, u, x, alpha,
+                                  !trial_has_derivatives ? Pass::kValue
+                                  : hessians_next        ? Pass::kDerivatives
+                                                         : Pass::kGradient);
+        }
         if (!std::isfinite(J_trial) || !rollout_finite(x_trial_)) continue;
         any_finite = true;
         if (polish) {
@@ -412,6 +427,11 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         if (J_trial < J && J - J_trial >= options_.armijo * std::max(expected, 0.0)) {
           accepted = true;
           break;
+        }
+        if (ls == 0 && affine) {
+          x_full_.swap(x_trial_);  // pointer swaps: no copy, no allocation
+          u_full_.swap(u_trial_);
+          interpolated = true;
         }
       }
       if (polish && !accepted && any_finite) {
@@ -433,7 +453,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
           explain(out, recorder != nullptr,
                         "every trial rollout down to step %.3e is not finite; returning the "
                         "last finite iterate",
-                        alpha / options_.backtrack);
+                        alpha);
           break;
         }
         if (mu > options_.regularization_max) {
@@ -465,6 +485,13 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         d_.swap(d_trial_);
         gnorm = adjoint(d_, hessians_next);
         counters.times.derivatives_s += seconds_since(adjoint_start);
+      } else if (interpolated) {
+        // x is the interpolated trial: roll u out again (within the derivatives pass), and
+        // take the objective there (it differs from J_trial by rounding).
+        J = rollout_derivatives(objective, u, x, &gnorm, hessians_next);
+        if (!std::isfinite(J) || !rollout_finite(x)) gnorm = std::numeric_limits<double>::quiet_NaN();
+        last_objective = J;
+        out.objective = J;
       } else {
         gnorm = derivatives(objective, u, x, hessians_next);
       }
@@ -641,18 +668,22 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   double rollout_derivatives(StageObjective& objective,
                              const ocp::ControlTrajectory& u,
                              ocp::StateTrajectory& x,
-                             double* gnorm) {
+                             double* gnorm,
+                             bool hessians = true) {
     const Clock::time_point start = Clock::now();
     const ocp::Dynamics& dynamics = problem_.dynamics();
+    u_linearized_ = &u;
+    x_linearized_ = &x;
+    const Pass pass = hessians ? Pass::kDerivatives : Pass::kGradient;
     x.col(0) = problem_.x0();
     rollout_probe_.setZero();
     double J = 0.0;
     for (int t = 0; t < T_; ++t) {
-      J += evaluate_step(objective, Pass::kDerivatives, d_, t, x, u);
+      J += evaluate_step(objective, pass, d_, t, x, u);
       step(dynamics, t, x, u, x);
     }
-    J += evaluate_step(objective, Pass::kDerivatives, d_, T_, x, u);
-    *gnorm = adjoint(d_, true);
+    J += evaluate_step(objective, pass, d_, T_, x, u);
+    *gnorm = adjoint(d_, hessians);
     counters.times.derivatives_s += seconds_since(start);
     return J;
   }
@@ -978,6 +1009,42 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     return J + evaluate_step(objective, pass, d_trial_, T_, x_trial_, u_trial_);
   }
 
+  // The trial of step alpha when it is affine in alpha (see run()): x_trial =
+  // x + alpha (x_full - x), u_trial = u + alpha (u_full - u) with (x_full, u_full) the full
+  // step's trial; returns the objective there. The probe of rollout_finite() is set as a
+  // rollout sets it.
+  double interpolated_value(StageObjective& objective,
+                            const ocp::ControlTrajectory& u,
+                            const ocp::StateTrajectory& x,
+                            double alpha) {
+    rollout_probe_.setZero();
+    double J = 0.0;
+    for (int t = 0; t <= T_; ++t) {
+      Eigen::Map<VecX> x_t = xcol(x_trial_, t);
+      x_t = xcol(x, t) + alpha * (xcol(x_full_, t) - xcol(x, t));
+      if constexpr (kFast) rollout_probe_ += x_t * 0.0;
+      if (t < T_) ucol(u_trial_, t) = ucol(u, t) + alpha * (ucol(u_full_, t) - ucol(u, t));
+      J += evaluate_step(objective, Pass::kValue, d_trial_, t, x_trial_, u_trial_);
+    }
+    return J;
+  }
+
+  // The step after the rejected trial of step alpha with objective J_alpha (J at alpha = 0):
+  // backtrack * alpha, or with IlqrOptions::interpolate_backtracking the minimiser of the
+  // quadratic through J, the predicted slope dV1_ at 0 and J_alpha, kept within
+  // [min(0.1, backtrack), backtrack] * alpha (and backtrack * alpha when the quadratic is not
+  // convex or J_alpha is not finite).
+  double next_step(double alpha, double J, double J_alpha) const {
+    const double upper = options_.backtrack * alpha;
+    if (!options_.interpolate_backtracking || !std::isfinite(J_alpha)) return upper;
+    const double slope = dV1_;  // d/dalpha of the model at 0 (< 0 for a descent step)
+    const double curvature = J_alpha - J - slope * alpha;  // c alpha^2 of the quadratic
+    if (!(slope < 0.0) || !(curvature > 0.0)) return upper;
+    const double lower = std::min(0.1, options_.backtrack) * alpha;
+    const double minimiser = -slope * alpha * alpha / (2.0 * curvature);
+    return std::min(upper, std::max(lower, minimiser));
+  }
+
   // Control bounds (Tassa, Mansard & Todorov 2014): k_t solves the box QP
   //   min 0.5 k'(Quu + mu I)k + Qu'k  s.t.  u_min - u_t <= k <= u_max - u_t
   // by projected Newton from k = 0 (set in box_k_ by gains()); K_t = -H_ff^-1 Qux on the free
@@ -1070,6 +1137,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   std::vector<MatUX> K_;       // the general code's gains (fixed sizes: box_gains only)
   std::vector<MatXU> Kt_steps_;  // K_t' (fixed sizes, kFast)
   Eigen::MatrixXd x_trial_, u_trial_;
+  Eigen::MatrixXd x_full_, u_full_;  // the rejected full step's trial (linear dynamics)
   Eigen::VectorXd x_next_;
   Eigen::VectorXd no_u_, no_lu_;
   // The objective's x and u arguments in evaluate_step() (point()).

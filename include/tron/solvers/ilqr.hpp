@@ -48,6 +48,11 @@ struct IlqrOptions {
   double armijo = 1e-4;
   /// Step shrink factor of the backtracking line search; in (0, 1).
   double backtrack = 0.5;
+  /// Interpolating backtracking: after a rejected trial of step alpha, the next step is the
+  /// minimiser of the quadratic through the objective at 0, the slope there the backward pass
+  /// predicts and the objective at alpha, kept within [min(0.1, backtrack), backtrack] * alpha
+  /// (backtrack * alpha when that quadratic is not convex). false: backtrack * alpha.
+  bool interpolate_backtracking = false;
   /// Trial step sizes per line search (1, backtrack, backtrack^2, ...) before the step is
   /// rejected. >= 1.
   int max_line_search_steps = 30;
