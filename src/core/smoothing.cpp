@@ -116,6 +116,26 @@ void dual_update(const Eigen::Ref<const Eigen::VectorXd>& g,
   }
 }
 
+void dual_update2(double g1, double g2, double eta, double* log_theta) {
+  const double z1 = log_theta[0] + g1 / eta;
+  const double z2 = log_theta[1] + g2 / eta;
+  // As argmax_exponent: the first piece on ties and when z2 is NaN.
+  const double z_max = z2 > z1 ? z2 : z1;
+  const double s1 = z1 - z_max, s2 = z2 - z_max;
+  if (!std::isfinite(s1) || !std::isfinite(s2)) {
+    // Infinite or NaN exponents: the general kernel's exps give the result.
+    const double sum = std::exp(s1) + std::exp(s2);
+    const double log_sum = std::log(sum);
+    log_theta[0] = std::max(s1 - log_sum, kMinLogWeight);
+    log_theta[1] = std::max(s2 - log_sum, kMinLogWeight);
+    return;
+  }
+  // One of s1, s2 is exactly 0, whose exp is exactly 1; the sum is commutative.
+  const double log_sum = std::log(1.0 + std::exp(z2 > z1 ? s1 : s2));
+  log_theta[0] = std::max(s1 - log_sum, kMinLogWeight);
+  log_theta[1] = std::max(s2 - log_sum, kMinLogWeight);
+}
+
 Eigen::VectorXd log_weights(const Eigen::Ref<const Eigen::VectorXd>& theta) {
   if (theta.size() < 2) {
     throw std::invalid_argument("dual weights: a max-term needs at least 2 weights, got " +

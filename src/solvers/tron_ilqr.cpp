@@ -132,11 +132,24 @@ class TronIlqrWorkspace {
   double update_duals(const ocp::Problem& problem, const ocp::StateTrajectory& x,
                       const ocp::ControlTrajectory& u, double eta, bool update) {
     const int T = problem.horizon();
+    const detail::TermTable& table = smoothed.term_table();
     double complementarity = 0.0;
     for (int t = 0; t <= T; ++t) {
       const bool terminal = t == T;
       const ocp::Cost& cost = terminal ? problem.terminal_cost() : problem.stage_cost();
       for (int i = 0; i < cost.num_max_terms(); ++i) {
+        const detail::TermEntry& e = table.entry(t, i);
+        if (update && e.kind == detail::TermKind::kControlAbs) {
+          // |a u_j| (an L1 cost): the pieces (a u_j, -a u_j) without the term's virtual call
+          // and the two-piece update; the same numbers as the general path below.
+          const double g1 = e.a * u(e.index, t), g2 = -g1;
+          double* log_theta = duals.log_theta(t, i).data();
+          core::dual_update2(g1, g2, eta, log_theta);
+          const double top = std::max(g1, g2);
+          if (g1 < top) complementarity += std::exp(log_theta[0]) * (top - g1);
+          if (g2 < top) complementarity += std::exp(log_theta[1]) * (top - g2);
+          continue;
+        }
         const ocp::MaxTerm& term = cost.max_term(i);
         auto gi = g.head(term.num_pieces());
         if (terminal) {

@@ -226,6 +226,46 @@ TEST(Smoothing, DualUpdateNeverLosesAWeightAndLetsItRecover) {
   EXPECT_GT(weights(log_theta)[1], 0.99);
 }
 
+// The two-piece update must give dual_update's numbers to the last bit (TRON's results do not
+// depend on which path a term takes): random pieces over many scales, ties, gaps that
+// underflow a weight, log-weights at the floor, and non-finite pieces.
+TEST(Smoothing, TwoPieceDualUpdateIsBitIdenticalToTheGeneralOne) {
+  std::mt19937 rng(21);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-300, 300);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto same = [](double a, double b) {
+    return (std::isnan(a) && std::isnan(b)) || (a == b && std::signbit(a) == std::signbit(b));
+  };
+  auto check = [&](double g1, double g2, double eta, double l1, double l2) {
+    Eigen::Vector2d general(l1, l2);
+    dual_update(Eigen::Vector2d(g1, g2), eta, general);
+    double fast[2] = {l1, l2};
+    dual_update2(g1, g2, eta, fast);
+    EXPECT_TRUE(same(general[0], fast[0]) && same(general[1], fast[1]))
+        << "g = (" << g1 << ", " << g2 << "), eta = " << eta << ", log theta = (" << l1 << ", "
+        << l2 << "): general (" << general[0] << ", " << general[1] << "), two-piece ("
+        << fast[0] << ", " << fast[1] << ")";
+  };
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double scale = std::ldexp(1.0, exponent(rng) / 10);
+    const double eta = std::ldexp(1.0, exponent(rng) / 8);
+    const double g1 = scale * normal(rng);
+    const double g2 = trial % 7 == 0 ? g1 : (trial % 5 == 0 ? -g1 : scale * normal(rng));
+    const Eigen::VectorXd lt = log_weights(random_simplex(2, rng));
+    const double l2 = trial % 11 == 0 ? kMinLogWeight : lt[1];
+    check(g1, g2, eta, lt[0], l2);
+  }
+  for (const double g : {0.0, -0.0, 1e308, -1e308, inf, -inf, nan}) {
+    for (const double eta : {1e-300, 1e-8, 1.0, 1e300}) {
+      check(g, -g, eta, std::log(0.5), std::log(0.5));
+      check(g, 1.0, eta, 0.0, kMinLogWeight);
+      check(1.0, g, eta, kMinLogWeight, 0.0);
+    }
+  }
+}
+
 TEST(Smoothing, LogWeightsRoundTrip) {
   const Eigen::Vector3d theta(0.2, 0.3, 0.5);
   const Eigen::VectorXd lt = log_weights(theta * 7.0);  // normalised

@@ -54,6 +54,12 @@ void dual_update(const Eigen::Ref<const Eigen::VectorXd>& g,
                  double eta,
                  Eigen::Ref<Eigen::VectorXd> log_theta);
 
+/// dual_update for a term of two pieces (g_1, g_2), on log_theta[0..1], with the same
+/// arithmetic and so the same result to the last bit; no checks (eta > 0 is the caller's).
+/// The larger exponent's shifted term is exp(0) = 1, so it costs one exp and one log instead
+/// of two exps and a log. Used in the hot loop of TRON-iLQR's dual update.
+void dual_update2(double g1, double g2, double eta, double* log_theta);
+
 /// Normalised log-weights of a point `theta` of the simplex; every entry must be > 0.
 /// Throws std::invalid_argument for fewer than 2 entries or a non-finite or non-positive one.
 Eigen::VectorXd log_weights(const Eigen::Ref<const Eigen::VectorXd>& theta);

@@ -34,6 +34,8 @@ class SmoothedObjective final : public StageObjectiveWithGradient {
   void set_eta(double eta);
   double eta() const { return eta_; }
   void set_duals(const ocp::DualWeights& duals);
+  /// What each max-term of the problem is (kinds, |a u_i| coefficients), built once.
+  const detail::TermTable& term_table() const { return table_; }
 
   double value(int t,
                const Eigen::Ref<const Eigen::VectorXd>& x,
