@@ -10,6 +10,7 @@
 
 #include "tron/core/assert.hpp"
 #include "tron/core/smoothing.hpp"
+#include "two_piece_exp_log.hpp"
 
 namespace tron::solvers {
 SmoothedObjective::SmoothedObjective(const ocp::Problem& problem,
@@ -81,9 +82,11 @@ constexpr double kNegligibleGap = 708.0;
 // Two pieces: eta log(theta_1 exp(g_1 / eta) + theta_2 exp(g_2 / eta)) and its weights, shifted
 // by the larger exponent (as core::smooth_max; the first maximiser on ties), written as
 // g_b + eta (log theta_b + log1p(r)) so that a large g / eta is never multiplied back by eta.
-// Scalar libm exp and log1p: Eigen's vectorised exp and log of four lanes at a time took more
-// instructions and time than four scalar calls (SSE2 packets of two doubles). Inlined: it is
-// called once per term and step.
+// exp and log1p are the inline kernels of two_piece_exp_log.hpp for exactly these ranges
+// (r = exp(d), d in [-708, 0]; log1p(r), r in (0, 1]), within 0.51 and 0.78 ulp: about half the
+// instructions of libm's calls with their errno wrappers. (Eigen's vectorised exp and log of
+// four lanes at a time took more instructions and time than four scalar libm calls with SSE2.)
+// Inlined: it is called once per term and step.
 [[gnu::always_inline]] inline double smooth_max2(double g1,
                           double g2,
                           double log_theta1,
@@ -99,20 +102,20 @@ constexpr double kNegligibleGap = 708.0;
       *lambda2 = 0.0;
       return g1 + eta * log_theta1;
     }
-    const double r = std::exp(z2 - z1);
+    const double r = detail::exp_nonpositive(z2 - z1);
     *lambda1 = 1.0 / (1.0 + r);
     *lambda2 = r * *lambda1;
-    return g1 + eta * (log_theta1 + std::log1p(r));
+    return g1 + eta * (log_theta1 + detail::log1p_unit(r));
   }
   if (z1 - z2 < -kNegligibleGap) {  // false for a NaN, which goes on into the result
     *lambda1 = 0.0;
     *lambda2 = 1.0;
     return g2 + eta * log_theta2;
   }
-  const double r = std::exp(z1 - z2);
+  const double r = detail::exp_nonpositive(z1 - z2);
   *lambda2 = 1.0 / (1.0 + r);
   *lambda1 = r * *lambda2;
-  return g2 + eta * (log_theta2 + std::log1p(r));
+  return g2 + eta * (log_theta2 + detail::log1p_unit(r));
 }
 
 // A hinge max(0, h) of a step (HingeKind), with what its derivatives need: the disc's offset
