@@ -5,6 +5,9 @@
 
 #include <cstdint>
 #include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 // Internal to the smoothed objective (not installed). smooth_max2 needs r = exp(z_min - z_max)
 // with z_min - z_max in [-708, 0] and log1p(r) with r in (0, 1], once per two-piece term and
@@ -321,7 +324,8 @@ inline constexpr LogEntry kLogTable[kLogTableSize] = {
     {0x1.62e42fefa39efp-1, 0x1.abc9e3b39803fp-56},
 };
 
-// exp(d) for d in [-708, 0].
+// exp(d) for d in [-708, 0]. (A d with 0 < |d| < 2^-255 makes s^4 underflow, slow but right:
+// in the two-piece terms d is 0 at a tie and otherwise not that small.)
 [[gnu::always_inline]] inline double exp_nonpositive(double d) {
   // Adding kShift rounds to an integer i = k 128 + j in the low bits (two's complement). The
   // extra 64 * 128 makes the k in the bits k + 64: the result is formed as 2^64 exp(d) and
@@ -354,8 +358,20 @@ inline constexpr LogEntry kLogTable[kLogTableSize] = {
   const LogEntry& e = kLogTable[double_bits(jd_shifted) & (kLogTableSize - 1)];
   const double a = (jd_shifted - kShift) * 0x1p-7;  // j / 128
   const double t = (r - a) / (1.0 + a);
-  const double t2 = t * t;
-  const double q = (-0.5 + t * kC3) + t2 * (-0.25 + t * kC5) + (t2 * t2) * (kC6 + t * kC7);
+  // Below 2^-60, log1p(r) rounds to r = t, and the t^2 terms would underflow for r < 2^-511
+  // (in the two-piece terms such r are common: an inactive piece far below): an underflowing
+  // or subnormal product takes a microcode assist of about a hundred cycles on x86. So the
+  // polynomial gets 0 instead and the result is t exactly. With SSE2 the select is a compare
+  // and a mask, written with intrinsics because GCC turns the ternary into a branch around the
+  // polynomial, which mispredicts where small and large r alternate (the needle's hinges).
+#if defined(__SSE2__)
+  const double tp = _mm_cvtsd_f64(
+      _mm_and_pd(_mm_cmple_sd(_mm_set_sd(0x1p-60), _mm_set_sd(r)), _mm_set_sd(t)));
+#else
+  const double tp = r < 0x1p-60 ? 0.0 : t;
+#endif
+  const double t2 = tp * tp;
+  const double q = (-0.5 + tp * kC3) + t2 * (-0.25 + tp * kC5) + (t2 * t2) * (kC6 + tp * kC7);
   const double hi = e.hi + t;
   const double hi_error = t - (hi - e.hi);  // exact: |e.hi| >= |t| or e.hi = 0
   return hi + (hi_error + (t2 * q + e.lo));

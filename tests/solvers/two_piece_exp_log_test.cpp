@@ -120,6 +120,9 @@ TEST(TwoPieceExpLog, Log1pDenseSweepAndEnds) {
   EXPECT_EQ(log1p_unit(0.0), 0.0);
   EXPECT_EQ(log1p_unit(DBL_MIN), DBL_MIN);  // log1p(r) = r to the last bit for tiny r
   EXPECT_EQ(log1p_unit(1e-300), 1e-300);
+  // Below 2^-60 the polynomial is masked out (its t^2 would underflow): the result is r, which
+  // is log1p(r) = r (1 - r/2 + ...) correctly rounded there.
+  for (double r = DBL_MIN; r < 0x1p-60; r *= 1.0001) ASSERT_EQ(log1p_unit(r), r) << r;
 }
 
 TEST(TwoPieceExpLog, Log1pRandomPoints) {
