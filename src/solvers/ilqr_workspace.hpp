@@ -110,55 +110,63 @@ class IlqrWorkspace {
 inline constexpr int kStallLimit = 3;
 
 /// The inverse of a small symmetric matrix H + shift I (N fixed; the lower triangle of H is
-/// read), or its negative with Negate, through its Cholesky factor L L', unrolled:
-/// inv = L^-T L^-1. False, as Eigen::LLT, when a pivot is
-/// not positive; else *pivot_min and *pivot_max are the smallest and largest diagonal entries
-/// of L. About a third of the instructions of Eigen's LLT followed by its cofactor inverse.
+/// read), or its negative with Negate, through its factorisation L D L' (L unit lower
+/// triangular, D diagonal), unrolled: inv = L^-T D^-1 L^-1. No square roots and one division
+/// per pivot: the pivots d_j are the squares of the diagonal of the Cholesky factor. False
+/// when a pivot is not positive (as Eigen::LLT; a NaN pivot passes and propagates); else
+/// *d_min and *d_max are the smallest and largest pivots, so d_min / d_max estimates the
+/// reciprocal condition number (NaN when a pivot is NaN: a test `d_min / d_max > rcond`
+/// fails on it).
 template <int N, bool Negate = false>
 bool small_spd_inverse(const Eigen::Matrix<double, N, N>& H,
                        double shift,
                        Eigen::Matrix<double, N, N>& inv,
-                       double* pivot_min,
-                       double* pivot_max) {
+                       double* d_min,
+                       double* d_max) {
   static_assert(N > 0, "fixed sizes only");
-  double L[N][N];
-  double dinv[N];
-  double lmin = std::numeric_limits<double>::infinity(), lmax = 0.0;
+  double L[N][N];  // L(i, j), i > j
+  double W[N][N];  // L(i, j) d_j: the column before its division by the pivot
+  double r[N];     // 1 / d_j, negated with Negate
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
   for (int j = 0; j < N; ++j) {
-    double s = H(j, j) + shift;
-    for (int k = 0; k < j; ++k) s -= L[j][k] * L[j][k];
-    if (s <= 0.0) return false;  // as Eigen::LLT (a NaN pivot passes and propagates)
-    const double l = std::sqrt(s);
-    lmin = std::isnan(l) ? l : std::min(lmin, l);  // a NaN sticks: the rcond test fails on it
-    lmax = std::max(lmax, l);
-    dinv[j] = 1.0 / l;
+    double d = H(j, j) + shift;
+    for (int k = 0; k < j; ++k) d -= W[j][k] * L[j][k];
+    if (d <= 0.0) return false;  // as Eigen::LLT (a NaN pivot passes and propagates)
+    lo = std::isnan(d) ? d : std::min(lo, d);  // a NaN sticks: the rcond test fails on it
+    hi = std::max(hi, d);
+    const double rj = 1.0 / d;
+    r[j] = Negate ? -rj : rj;
     for (int i = j + 1; i < N; ++i) {
-      double v = H(i, j);
-      for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
-      L[i][j] = v * dinv[j];
+      double w = H(i, j);
+      for (int k = 0; k < j; ++k) w -= W[i][k] * L[j][k];
+      W[i][j] = w;
+      L[i][j] = w * rj;
     }
   }
-  // M = L^-1 (lower triangular) by forward substitution, then inv = M' M.
+  // M = L^-1 (unit lower triangular; M(i, j) for i > j) by forward substitution, then
+  // inv = M' D^-1 M from R = D^-1 M.
   double M[N][N];
+  double R[N][N];
   for (int j = 0; j < N; ++j) {
-    M[j][j] = dinv[j];
+    R[j][j] = r[j];
     for (int i = j + 1; i < N; ++i) {
-      double v = 0.0;
-      for (int k = j; k < i; ++k) v -= L[i][k] * M[k][j];
-      M[i][j] = v * dinv[i];
+      double v = -L[i][j];
+      for (int k = j + 1; k < i; ++k) v -= L[i][k] * M[k][j];
+      M[i][j] = v;
+      R[i][j] = v * r[i];
     }
   }
   for (int j = 0; j < N; ++j) {
     for (int i = j; i < N; ++i) {
-      double v = 0.0;
-      for (int k = i; k < N; ++k) v += M[k][i] * M[k][j];
-      if (Negate) v = -v;
+      // sum over k >= i of M(k, i) r_k M(k, j), with M(k, k) = 1.
+      double v = R[i][j];
+      for (int k = i + 1; k < N; ++k) v += R[k][i] * M[k][j];
       inv(i, j) = v;
       inv(j, i) = v;
     }
   }
-  *pivot_min = lmin;
-  *pivot_max = lmax;
+  *d_min = lo;
+  *d_max = hi;
   return true;
 }
 
@@ -805,15 +813,10 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     if (problem_.has_control_bounds()) box_k_.setZero();  // as in gains()
     VecU& k = k_[t];
     MatXU& Kt = Kt_steps_[t];
-    double pivot_min = 0.0, pivot_max = 0.0;
+    double d_min = 0.0, d_max = 0.0;
     // Quu_inv_ = -(Quu + mu I)^-1.
-    if (!small_spd_inverse<Nu, true>(Quu_, mu_value, Quu_inv_, &pivot_min, &pivot_max)) {
-      return false;
-    }
-    if (rcond > 0.0) {
-      const double ratio = pivot_min / pivot_max;
-      if (!(ratio * ratio > rcond)) return false;
-    }
+    if (!small_spd_inverse<Nu, true>(Quu_, mu_value, Quu_inv_, &d_min, &d_max)) return false;
+    if (rcond > 0.0 && !(d_min / d_max > rcond)) return false;  // squared Cholesky pivots
     k.noalias() = Quu_inv_ * Qu_;
     // K' = -Qux'(Quu + mu I)^-1 (the inverse is symmetric).
     detail::product<detail::Part::kFull, detail::Combine::kAssign>(Qxu_, Quu_inv_, Kt);
@@ -914,12 +917,9 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     if constexpr (Nu != Eigen::Dynamic && Nu <= 4) {
       // Explicit inverse of the small Quu from its unrolled Cholesky factor: much cheaper than
       // Eigen's LLT and blocked triangular solves for a matrix right-hand side.
-      double pivot_min = 0.0, pivot_max = 0.0;
-      if (!small_spd_inverse<Nu>(Quu_reg_, 0.0, Quu_inv_, &pivot_min, &pivot_max)) return false;
-      if (rcond > 0.0) {
-        const double ratio = pivot_min / pivot_max;
-        if (!(ratio * ratio > rcond)) return false;
-      }
+      double d_min = 0.0, d_max = 0.0;
+      if (!small_spd_inverse<Nu>(Quu_reg_, 0.0, Quu_inv_, &d_min, &d_max)) return false;
+      if (rcond > 0.0 && !(d_min / d_max > rcond)) return false;  // squared Cholesky pivots
       k.noalias() = -Quu_inv_ * Qu_;
       K.noalias() = -Quu_inv_ * Qux_;
     } else {

@@ -291,11 +291,35 @@ class FiniteProbe {
 #endif
 };
 
-/// Copies the strict lower triangle of the square fixed-size V into its upper one.
+/// Copies the strict lower triangle of the square fixed-size V into its upper one. With SSE2
+/// and an even size, by 2 x 2 blocks transposed in registers and stored as packets: the
+/// packet kernels then load V's columns from stores of their own width (scalar stores into
+/// half a packet defeat store-to-load forwarding, and in the backward pass each such load of
+/// Vxx waited for the stores to retire: 5-10% of the pass on the satellite task).
 template <class MV>
 inline void mirror_lower(MV& V) {
   constexpr int N = MV::RowsAtCompileTime;
   static_assert(N > 0 && MV::ColsAtCompileTime == N, "square, fixed size");
+#if TRON_SMALL_PRODUCTS_SSE2
+  if constexpr (N % 2 == 0) {
+    TRON_ASSERT(packet_aligned(V));
+    double* v = V.data();
+#pragma GCC unroll 8
+    for (int q = 0; q < N / 2; ++q) {
+#pragma GCC unroll 8
+      for (int p = 0; p < q; ++p) {
+        const __m128d a = _mm_load_pd(v + N * (2 * p) + 2 * q);
+        const __m128d b = _mm_load_pd(v + N * (2 * p + 1) + 2 * q);
+        _mm_store_pd(v + N * (2 * q) + 2 * p, _mm_unpacklo_pd(a, b));
+        _mm_store_pd(v + N * (2 * q + 1) + 2 * p, _mm_unpackhi_pd(a, b));
+      }
+      const __m128d d0 = _mm_load_pd(v + N * (2 * q) + 2 * q);
+      const __m128d d1 = _mm_load_pd(v + N * (2 * q + 1) + 2 * q);
+      _mm_store_pd(v + N * (2 * q + 1) + 2 * q, _mm_unpackhi_pd(d0, d1));
+    }
+    return;
+  }
+#endif
 #pragma GCC unroll 8
   for (int j = 1; j < N; ++j) {
 #pragma GCC unroll 8

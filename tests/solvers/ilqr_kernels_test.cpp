@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <random>
+#include <string>
 
 #include "solvers/satellite_problem.hpp"
 #include "solvers/test_models.hpp"
@@ -220,7 +222,8 @@ void check_spd_inverse(std::mt19937& rng) {
     ASSERT_TRUE(small_spd_inverse<N>(H, shift, inv, &lo, &hi));
     const double scale = reference.cwiseAbs().maxCoeff();
     EXPECT_LE((inv - reference).cwiseAbs().maxCoeff(), 1e-9 * scale);
-    const Eigen::VectorXd pivots = shifted.llt().matrixLLT().diagonal();
+    // The pivots of L D L' are the squared diagonal of the Cholesky factor.
+    const Eigen::VectorXd pivots = shifted.llt().matrixLLT().diagonal().array().square();
     EXPECT_NEAR(lo, pivots.minCoeff(), 1e-12 * pivots.maxCoeff());
     EXPECT_NEAR(hi, pivots.maxCoeff(), 1e-12 * pivots.maxCoeff());
     ASSERT_TRUE((small_spd_inverse<N, true>(H, shift, neg, &lo, &hi)));
@@ -242,14 +245,146 @@ TEST(SmallSpdInverse, MatchesEigenWithAndWithoutShift) {
   check_spd_inverse<4>(rng);
 }
 
+// Q diag(lambda) Q' with Q a random orthogonal matrix (the Q of a random matrix's QR).
+template <int N>
+Eigen::Matrix<double, N, N> with_eigenvalues(std::mt19937& rng,
+                                             const Eigen::Matrix<double, N, 1>& lambda) {
+  const Eigen::Matrix<double, N, N> Q =
+      Eigen::HouseholderQR<Eigen::Matrix<double, N, N>>(random_matrix<N, N>(rng)).householderQ();
+  Eigen::Matrix<double, N, N> H = Q * lambda.asDiagonal() * Q.transpose();
+  return H.template selfadjointView<Eigen::Lower>();  // exactly symmetric
+}
+
+// Random SPD matrices of condition numbers 1 to 1e12 and scales 1e-6 to 1e6: the inverse
+// against the inverse of the same (double) matrix computed in long double, to the accuracy a
+// backward-stable factorisation allows (a few units of kappa * eps), and the pivots against
+// the long double factor's (their ratio is the rcond estimate of the callers). Matrices with a
+// negative eigenvalue, down to 1e-9 of the largest, are refused.
+template <int N>
+void check_spd_inverse_conditioned(std::mt19937& rng) {
+  SCOPED_TRACE(N);
+  using MatL = Eigen::Matrix<long double, N, N>;
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst = 0.0;  // largest error / (kappa eps) seen
+  double worst_pivot = 0.0;  // largest pivot error / (eps |m|'|L||D||L'||m|)
+  for (const double kappa : {1.0, 1e3, 1e6, 1e9, 1e12}) {
+    for (int rep = 0; rep < 200; ++rep) {
+      const double scale = std::pow(10.0, -6.0 + 12.0 * unit(rng));
+      Eigen::Matrix<double, N, 1> lambda;
+      for (int i = 0; i < N; ++i) {
+        // log-uniform in [1 / kappa, 1], with both ends taken.
+        const double e = i == 0 ? 0.0 : i == N - 1 ? 1.0 : unit(rng);
+        lambda[i] = scale * std::pow(kappa, -e);
+      }
+      const Eigen::Matrix<double, N, N> H = with_eigenvalues<N>(rng, lambda);
+      const Eigen::LLT<MatL> truth_llt(H.template cast<long double>());
+      ASSERT_EQ(truth_llt.info(), Eigen::Success);
+      const MatL truth = truth_llt.solve(MatL::Identity());
+      Eigen::Matrix<double, N, N> inv, neg;
+      double lo = 0.0, hi = 0.0;
+      ASSERT_TRUE(small_spd_inverse<N>(H, 0.0, inv, &lo, &hi)) << "kappa " << kappa;
+      const long double norm = truth.cwiseAbs().maxCoeff();
+      const double err =
+          static_cast<double>((inv.template cast<long double>() - truth).cwiseAbs().maxCoeff() / norm);
+      const double kappa_h = static_cast<double>(norm * H.cwiseAbs().maxCoeff());  // >= kappa/N
+      worst = std::max(worst, err / (kappa_h * eps));
+      EXPECT_LE(err, 4.0 * N * kappa_h * eps + 4.0 * eps) << "kappa " << kappa << " scale " << scale;
+      // The pivots d_j (squares of the Cholesky diagonal) to first order within what a
+      // backward error |dH| <= c eps |L||D||L'| of the factorisation moves them:
+      // |m_j|' |L||D||L'| |m_j| times c eps, with m_j row j of L^-1 (m_j' H m_j = d_j).
+      const MatL Lc = truth_llt.matrixL();
+      const Eigen::Matrix<long double, N, 1> d = Lc.diagonal().array().square();
+      const MatL Lc_inv = Lc.template triangularView<Eigen::Lower>().solve(MatL::Identity());
+      const MatL G = Lc.cwiseAbs() * Lc.cwiseAbs().transpose();
+      long double moved = 0.0L;
+      for (int j = 0; j < N; ++j) {
+        const Eigen::Matrix<long double, 1, N> m = std::sqrt(d[j]) * Lc_inv.row(j).cwiseAbs();
+        moved = std::max(moved, (m * G * m.transpose())(0, 0));
+      }
+      const double tol = 2.0 * (N + 1) * eps * static_cast<double>(moved);
+      worst_pivot = std::max(worst_pivot, std::abs(lo - static_cast<double>(d.minCoeff())) / (eps * static_cast<double>(moved)));
+      EXPECT_NEAR(lo, static_cast<double>(d.minCoeff()), tol) << "kappa " << kappa;
+      EXPECT_NEAR(hi, static_cast<double>(d.maxCoeff()), tol) << "kappa " << kappa;
+      ASSERT_TRUE((small_spd_inverse<N, true>(H, 0.0, neg, &lo, &hi)));
+      EXPECT_EQ((neg + inv).cwiseAbs().maxCoeff(), 0.0);
+    }
+  }
+  ::testing::Test::RecordProperty("worst_error_over_kappa_eps_" + std::to_string(N), std::to_string(worst));
+  ::testing::Test::RecordProperty("worst_pivot_" + std::to_string(N), std::to_string(worst_pivot));
+  if (N == 1) return;
+  for (const double delta : {1.0, 1e-3, 1e-6, 1e-9}) {
+    for (int rep = 0; rep < 100; ++rep) {
+      Eigen::Matrix<double, N, 1> lambda;
+      for (int i = 0; i < N; ++i) lambda[i] = std::pow(10.0, -3.0 * unit(rng));
+      lambda[0] = 1.0;
+      lambda[N - 1] = -delta;  // one negative eigenvalue
+      const Eigen::Matrix<double, N, N> H = with_eigenvalues<N>(rng, lambda);
+      Eigen::Matrix<double, N, N> inv;
+      double lo = 0.0, hi = 0.0;
+      EXPECT_FALSE(small_spd_inverse<N>(H, 0.0, inv, &lo, &hi)) << "delta " << delta;
+      // Shifted past the negative eigenvalue it is positive definite again.
+      EXPECT_TRUE(small_spd_inverse<N>(H, 2.0 * delta, inv, &lo, &hi)) << "delta " << delta;
+    }
+  }
+}
+
+TEST(SmallSpdInverse, AccurateUpToConditionNumber1e12AndRefusesIndefinite) {
+  std::mt19937 rng(17);
+  check_spd_inverse_conditioned<1>(rng);
+  check_spd_inverse_conditioned<2>(rng);
+  check_spd_inverse_conditioned<3>(rng);
+  check_spd_inverse_conditioned<4>(rng);
+}
+
+// A NaN anywhere in the lower triangle never passes as a finite inverse with a passing rcond
+// test: the call fails, or d_min is NaN (so d_min / d_max > rcond fails) and the inverse has a
+// NaN.
+template <int N>
+void check_spd_inverse_nan() {
+  SCOPED_TRACE(N);
+  for (int j = 0; j < N; ++j) {
+    for (int i = j; i < N; ++i) {
+      Eigen::Matrix<double, N, N> H = Eigen::Matrix<double, N, N>::Identity();
+      H(i, j) = std::numeric_limits<double>::quiet_NaN();
+      Eigen::Matrix<double, N, N> inv;
+      double lo = 0.0, hi = 0.0;
+      if (small_spd_inverse<N>(H, 0.0, inv, &lo, &hi)) {
+        EXPECT_TRUE(std::isnan(lo)) << i << ", " << j;
+        EXPECT_FALSE(lo / hi > 1e-300) << i << ", " << j;
+        EXPECT_TRUE(inv.hasNaN()) << i << ", " << j;
+      }
+    }
+  }
+}
+
+TEST(SmallSpdInverse, NaNFailsTheConditionTest) {
+  check_spd_inverse_nan<1>();
+  check_spd_inverse_nan<2>();
+  check_spd_inverse_nan<3>();
+  check_spd_inverse_nan<4>();
+}
+
+// Even sizes take the packet path (2 x 2 blocks transposed in registers), odd ones the scalar.
+template <int N>
+void check_mirror_lower(std::mt19937& rng) {
+  SCOPED_TRACE(N);
+  Eigen::Matrix<double, N, N> V = random_matrix<N, N>(rng);
+  const Eigen::Matrix<double, N, N> V0 = V;
+  detail::mirror_lower(V);
+  for (int j = 0; j < N; ++j) {
+    for (int i = 0; i < N; ++i) EXPECT_EQ(V(i, j), i >= j ? V0(i, j) : V0(j, i));
+  }
+}
+
 TEST(SmallProducts, MirrorLowerMakesTheMatrixSymmetric) {
   std::mt19937 rng(3);
-  Eigen::Matrix<double, 6, 6> V = random_matrix<6, 6>(rng);
-  const Eigen::Matrix<double, 6, 6> V0 = V;
-  detail::mirror_lower(V);
-  for (int j = 0; j < 6; ++j) {
-    for (int i = 0; i < 6; ++i) EXPECT_EQ(V(i, j), i >= j ? V0(i, j) : V0(j, i));
-  }
+  check_mirror_lower<6>(rng);
+  check_mirror_lower<4>(rng);
+  check_mirror_lower<2>(rng);
+  check_mirror_lower<1>(rng);
+  check_mirror_lower<3>(rng);
+  check_mirror_lower<5>(rng);
 }
 
 // The same iterations by the fixed-size and the dynamic-size workspace from the same start,
