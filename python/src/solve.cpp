@@ -144,7 +144,9 @@ OptionTable<solvers::IlqrOptions> ilqr_numeric_fields() {
           double_field("regularization_decrease", &O::regularization_decrease),
           double_field("armijo", &O::armijo),
           double_field("backtrack", &O::backtrack),
-          int_field("max_line_search_steps", &O::max_line_search_steps)};
+          int_field("max_line_search_steps", &O::max_line_search_steps),
+          bool_field("interpolate_backtracking", &O::interpolate_backtracking),
+          bool_field("second_order_dynamics", &O::second_order_dynamics)};
 }
 
 /// `log`, `verbosity` and `callback`, common to every solver; they write into `extras`.

@@ -94,6 +94,23 @@ def test_options_unknown_keywords_and_bad_values():
     assert tron.solve(problem, max_iterations=1).iterations == 1
     assert set(tron.default_options("tron")) >= {"max_iterations", "eta_initial", "inner", "gap_tolerance"}
     assert tron.default_options("ilqr")["max_iterations"] == 200
+    # The boolean iLQR options, also as TRON's inner options.
+    ilqr_defaults = tron.default_options("ilqr")
+    assert ilqr_defaults["interpolate_backtracking"] is False
+    assert ilqr_defaults["second_order_dynamics"] is False
+    assert tron.default_options("tron")["inner"]["interpolate_backtracking"] is False
+    plain = tron.solve(problem, solver="ilqr", max_iterations=5)
+    interpolated = tron.solve(problem, solver="ilqr", max_iterations=5, interpolate_backtracking=True)
+    assert interpolated.objective <= interpolated.initial_objective
+    assert interpolated.objective == pytest.approx(plain.objective, rel=1e-9)
+    with pytest.raises(TypeError, match="interpolate_backtracking"):
+        tron.solve(problem, solver="ilqr", interpolate_backtracking="yes")
+    # DDP on linear dynamics is Gauss-Newton (no curvature to add); Python dynamics without
+    # second derivatives refuse it, with the field named.
+    ddp = tron.solve(problem, solver="ilqr", max_iterations=5, second_order_dynamics=True)
+    assert ddp.objective == pytest.approx(plain.objective, rel=1e-12)
+    with pytest.raises(ValueError, match="second_order_dynamics"):
+        tron.solve(python_problem(linear_step), solver="ilqr", second_order_dynamics=True)
 
 
 class Boom(RuntimeError):
