@@ -36,8 +36,15 @@ void BM_IlqrIteration_Satellite(benchmark::State& state) {
     u = u_start;
     benchmark::DoNotOptimize(ilqr.minimize(u, x, 0.0, 1, &gradient, &status));
   }
+  const double calls = static_cast<double>(state.iterations());
+  const tron::solvers::TimeBreakdown& times = ilqr.counters().times;
   state.counters["line_search_steps_per_call"] =
-      static_cast<double>(ilqr.counters().line_search_steps) / static_cast<double>(state.iterations());
+      static_cast<double>(ilqr.counters().line_search_steps) / calls;
+  // Where the time goes (wall clock of each phase, microseconds per call): the derivative
+  // passes (with their adjoint gradients), the backward pass and the line search's rollouts.
+  state.counters["derivatives_us"] = 1e6 * times.derivatives_s / calls;
+  state.counters["backward_us"] = 1e6 * times.backward_pass_s / calls;
+  state.counters["line_search_us"] = 1e6 * times.line_search_s / calls;
 }
 BENCHMARK(BM_IlqrIteration_Satellite)->Unit(benchmark::kMicrosecond);
 
