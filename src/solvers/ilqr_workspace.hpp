@@ -720,14 +720,15 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     const bool bounds = problem_.has_control_bounds();
     for (int t = T_ - 1; t >= 0; --t) {
       detail::transposed_product_plus(d.lu[t], d.fu[t], *p, grad_u_);
-      probe.add(grad_u_);
+      // grad_u_ was just stored entry by entry: read it so (packet loads would wait).
+      probe.add_entries(grad_u_);
       if (hessians) {
         probe.add(d.lxx[t]);
         probe.add(d.lux[t]);
         probe.add(d.luu[t]);
       }
       gnorm = std::max(gnorm, bounds ? projected_norm(u_linearized_->col(t))
-                                     : grad_u_.cwiseAbs().maxCoeff());
+                                     : detail::abs_max_entry(grad_u_));
       if (linear_) {
         detail::product_plus(d.lx[t], At_, *p, *p_next);  // A' stored: packets, no dot products
       } else {
@@ -805,8 +806,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       detail::product_plus(d_.lx[t], At_, Vx_, Qx_);  // A' stored: packets, no dot products
       detail::transposed_product_plus(d_.lu[t], B, Vx_, Qu_);
       detail::product_plus<Part::kLower>(d_.lxx[t], At_, VxxFx_, Qxx_);
-      Qxu_ = d_.lux[t].transpose();
-      detail::product(At_, VxxFu_, Qxu_);
+      detail::transposed_start_product_plus(d_.lux[t], At_, VxxFu_, Qxu_);  // lux' + A'(Vxx B)
       detail::transposed_product_plus<Part::kLower>(d_.luu[t], B, VxxFu_, Quu_);
       // Here Qxx_ (lower triangle), Qxu_ = Qux' and Quu_ (lower triangle) are complete: terms
       // of the Q-function that do not come from lx, lxx, ..., A and B are added at this point.
@@ -815,9 +815,9 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       if (!gains_fixed(t, mu_value, rcond)) return false;
       const VecU& k = k_[t];
       const MatXU& Kt = Kt_steps_[t];  // K'
-      Quu_k_.noalias() = Quu_ * k;
-      dV1_ += k.dot(Qu_);
-      dV2_ += 0.5 * k.dot(Quu_k_);
+      detail::scalar_product(Quu_, k, Quu_k_);
+      dV1_ += detail::scalar_dot(k, Qu_);
+      dV2_ += 0.5 * detail::scalar_dot(k, Quu_k_);
       if (gains_minimise_) {
         // K = -Quu^-1 Qux, k = -Quu^-1 Qu: Vx = Qx + Qux'k, Vxx = Qxx + Qux'K.
         detail::product_plus(Qx_, Qxu_, k, Vx_);
@@ -848,7 +848,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
     // Quu_inv_ = -(Quu + mu I)^-1.
     if (!small_spd_inverse<Nu, true>(Quu_, mu_value, Quu_inv_, &d_min, &d_max)) return false;
     if (rcond > 0.0 && !(d_min / d_max > rcond)) return false;  // squared Cholesky pivots
-    k.noalias() = Quu_inv_ * Qu_;
+    detail::scalar_product(Quu_inv_, Qu_, k);
     // K' = -Qux'(Quu + mu I)^-1 (the inverse is symmetric).
     detail::product<detail::Part::kFull, detail::Combine::kAssign>(Qxu_, Quu_inv_, Kt);
     if (problem_.has_control_bounds() && !inside_box(t)) {
@@ -989,13 +989,17 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       dx_ = xcol(x_trial_, t) - xcol(x, t);
       Eigen::Map<VecU> u_t = ucol(u_trial_, t);
       if constexpr (kFast) {
-        // K dx as dot products of the columns of K' with dx (packets of dx).
-        u_step_ = ucol(u, t) + alpha * k_[t];
-        detail::transposed_product(Kt_steps_[t], dx_, u_step_);
+        // K dx as dot products of the columns of K' with dx (packets of dx), added entry by
+        // entry where the control goes: a copy from u_step_ would load as packets what the
+        // products have just stored entry by entry, and wait for those stores to retire.
         if (problem_.has_control_bounds()) {
-          u_step_ = u_step_.cwiseMax(problem_.control_min()).cwiseMin(problem_.control_max());
+          u_step_ = ucol(u, t) + alpha * k_[t];
+          detail::transposed_product(Kt_steps_[t], dx_, u_step_);
+          u_t = u_step_.cwiseMax(problem_.control_min()).cwiseMin(problem_.control_max());
+        } else {
+          u_t = ucol(u, t) + alpha * k_[t];
+          detail::transposed_product(Kt_steps_[t], dx_, u_t);
         }
-        u_t = u_step_;
       } else {
         u_t = ucol(u, t) + alpha * k_[t];
         u_t.noalias() += K_[t] * dx_;

@@ -9,6 +9,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 
@@ -28,8 +30,11 @@ namespace tron::solvers::detail {
 /// (j - 1, j), which then receives its exact value too).
 enum class Part { kFull, kLower };
 
-/// How a product combines with C: C = product or C += product.
-enum class Combine { kAssign, kAdd };
+/// How a product combines with C: C = product, C = C0 + product, or C = C0' + product with C0
+/// stored transposed (M x N for an N x M C; product() and product_plus() only). The last reads
+/// C0 entry by entry from where it lies instead of a transposed copy written just before:
+/// packet loads from such scalar stores cannot be forwarded and wait for the stores to retire.
+enum class Combine { kAssign, kAdd, kAddTransposed };
 
 /// How the right factor is read: as stored, transposed (R'(k, j) = R(j, k)), or as a
 /// Broadcast (each entry stored as a packet of two copies, for a constant right factor).
@@ -77,7 +82,13 @@ inline void product_column(const double* l, const double* r, const double* c0, d
   __m128d acc[np];
 #pragma GCC unroll 8
   for (int p = p0; p < np; ++p) {
-    acc[p] = C == Combine::kAdd ? _mm_load_pd(c0 + N * J + 2 * p) : _mm_setzero_pd();
+    if constexpr (C == Combine::kAdd) {
+      acc[p] = _mm_load_pd(c0 + N * J + 2 * p);
+    } else if constexpr (C == Combine::kAddTransposed) {
+      acc[p] = _mm_set_pd(c0[J + KR * (2 * p + 1)], c0[J + KR * (2 * p)]);  // C0' (KR = M)
+    } else {
+      acc[p] = _mm_setzero_pd();
+    }
   }
 #pragma GCC unroll 8
   for (int k = 0; k < K; ++k) {
@@ -147,7 +158,11 @@ inline void product(const M0& C0, const ML& L, const MR& R, MC& out) {
   constexpr int M = MC::ColsAtCompileTime;
   static_assert(N > 0 && K > 0 && M > 0, "fixed sizes only");
   static_assert(MC::RowsAtCompileTime == N, "C has the rows of L");
-  static_assert(M0::RowsAtCompileTime == N && M0::ColsAtCompileTime == M, "C0 has C's shape");
+  static_assert(C == Combine::kAddTransposed
+                    ? (M0::RowsAtCompileTime == M && M0::ColsAtCompileTime == N)
+                    : (M0::RowsAtCompileTime == N && M0::ColsAtCompileTime == M),
+                "C0 has C's shape (transposed with kAddTransposed)");
+  static_assert(C != Combine::kAddTransposed || P == Part::kFull, "a transposed C0 in full");
   static_assert(S != Side::kTransposed
                     ? (MR::RowsAtCompileTime == K && MR::ColsAtCompileTime == M)
                     : (MR::RowsAtCompileTime == M && MR::ColsAtCompileTime == K),
@@ -169,20 +184,21 @@ inline void product(const M0& C0, const ML& L, const MR& R, MC& out) {
   if constexpr (C == Combine::kAdd) {
     if (static_cast<const void*>(C0.data()) != static_cast<const void*>(out.data())) out = C0;
   }
+  if constexpr (C == Combine::kAddTransposed) out = C0.transpose();
   if constexpr (S == Side::kBroadcast) {
-    if constexpr (C == Combine::kAdd) {
+    if constexpr (C != Combine::kAssign) {
       out.noalias() += L * R.matrix;
     } else {
       out.noalias() = L * R.matrix;
     }
   } else if constexpr (S == Side::kPlain) {
-    if constexpr (C == Combine::kAdd) {
+    if constexpr (C != Combine::kAssign) {
       out.noalias() += L * R;
     } else {
       out.noalias() = L * R;
     }
   } else {
-    if constexpr (C == Combine::kAdd) {
+    if constexpr (C != Combine::kAssign) {
       out.noalias() += L * R.transpose();
     } else {
       out.noalias() = L * R.transpose();
@@ -200,6 +216,7 @@ inline void transposed_product(const M0& C0, const ML& L, const MR& R, MC& out) 
   static_assert(MC::RowsAtCompileTime == K && MC::ColsAtCompileTime == M, "C is K x M");
   static_assert(M0::RowsAtCompileTime == K && M0::ColsAtCompileTime == M, "C0 is K x M");
   static_assert(P == Part::kFull || K == M, "the lower part needs a square C");
+  static_assert(C != Combine::kAddTransposed, "product() and product_plus() only");
   static_assert(!ML::IsRowMajor || K == 1, "column-major L");
   static_assert(!MR::IsRowMajor || M == 1, "column-major R");
   static_assert(!MC::IsRowMajor || M == 1 || K == 1, "column-major C");
@@ -240,6 +257,13 @@ inline void product_plus(const M0& C0, const ML& L, const MR& R, MC& out) {
   impl::product<P, Combine::kAdd, S>(C0, L, R, out);
 }
 
+/// C = C0' + L R with C0 (M x N for the N x M C, column-major, not aliasing C): the same sums
+/// in the same order as product_plus on a transposed copy of C0, without the copy.
+template <Side S = Side::kPlain, class M0, class ML, class MR, class MC>
+inline void transposed_start_product_plus(const M0& C0, const ML& L, const MR& R, MC& out) {
+  impl::product<Part::kFull, Combine::kAddTransposed, S>(C0, L, R, out);
+}
+
 /// C (K x M) = or += L' R with L (N x K) and R (N x M): dot products of columns. With
 /// Part::kLower (K == M) only the entries on and below the diagonal are written.
 template <Part P = Part::kFull, Combine C = Combine::kAdd, class ML, class MR, class MC>
@@ -252,6 +276,48 @@ inline void transposed_product(const ML& L, const MR& R, MC& out) {
 template <Part P = Part::kFull, class M0, class ML, class MR, class MC>
 inline void transposed_product_plus(const M0& C0, const ML& L, const MR& R, MC& out) {
   impl::transposed_product<P, Combine::kAdd>(C0, L, R, out);
+}
+
+/// y = A x for a small fixed-size A, one entry at a time, each sum in column order. Scalar on
+/// purpose: its operands were mostly just
+/// stored entry by entry (Quu, its inverse, Qu), and packet loads of those would wait for the
+/// stores to retire.
+template <class MA, class MX, class MY>
+inline void scalar_product(const MA& A, const MX& x, MY& y) {
+  constexpr int N = MA::RowsAtCompileTime, K = MA::ColsAtCompileTime;
+  static_assert(N > 0 && K > 0 && MX::SizeAtCompileTime == K && MY::SizeAtCompileTime == N,
+                "fixed sizes that match");
+#pragma GCC unroll 8
+  for (int i = 0; i < N; ++i) {
+    double s = A(i, 0) * x[0];
+#pragma GCC unroll 8
+    for (int k = 1; k < K; ++k) s += A(i, k) * x[k];
+    y[i] = s;
+  }
+}
+
+/// a'b for small fixed-size vectors, summed in index order (scalar, for scalar_product's
+/// reason).
+template <class MA, class MB>
+inline double scalar_dot(const MA& a, const MB& b) {
+  constexpr int N = MA::SizeAtCompileTime;
+  static_assert(N > 0 && MB::SizeAtCompileTime == N, "fixed sizes that match");
+  double s = a[0] * b[0];
+#pragma GCC unroll 8
+  for (int i = 1; i < N; ++i) s += a[i] * b[i];
+  return s;
+}
+
+/// max_i |v_i| of a small fixed-size vector, read entry by entry (for scalar_product's
+/// reason); a NaN entry is skipped unless it is the first (callers test finiteness apart).
+template <class MV>
+inline double abs_max_entry(const MV& v) {
+  constexpr int N = MV::SizeAtCompileTime;
+  static_assert(N > 0, "fixed sizes only");
+  double m = std::abs(v[0]);
+#pragma GCC unroll 8
+  for (int i = 1; i < N; ++i) m = std::max(m, std::abs(v[i]));
+  return m;
 }
 
 /// Whether every entry of some fixed-size matrices is finite: the products x * 0 (0 for a
@@ -269,6 +335,22 @@ class FiniteProbe {
 #pragma GCC unroll 32
     for (int i = 0; i + 1 < S; i += 2) acc_ = _mm_add_pd(acc_, _mm_mul_pd(_mm_loadu_pd(x + i), zero));
     if constexpr (S % 2 == 1) acc_ = _mm_add_sd(acc_, _mm_mul_sd(_mm_load_sd(x + S - 1), zero));
+#else
+    for (int i = 0; i < S; ++i) acc_ += x[i] * 0.0;
+#endif
+  }
+
+  /// add() for a small vector just stored entry by entry, read the same way (a packet load
+  /// of two such stores waits for them to retire); the same test.
+  template <class M>
+  void add_entries(const M& m) {
+    constexpr int S = M::SizeAtCompileTime;
+    static_assert(S > 0, "fixed sizes only");
+    const double* x = m.data();
+#if TRON_SMALL_PRODUCTS_SSE2
+    const __m128d zero = _mm_setzero_pd();
+#pragma GCC unroll 8
+    for (int i = 0; i < S; ++i) acc_ = _mm_add_sd(acc_, _mm_mul_sd(_mm_load_sd(x + i), zero));
 #else
     for (int i = 0; i < S; ++i) acc_ += x[i] * 0.0;
 #endif

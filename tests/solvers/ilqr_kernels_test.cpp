@@ -108,6 +108,22 @@ void check_products(std::mt19937& rng) {
     C = C0;
     detail::product_plus(C, L, R, C);
     EXPECT_LE(max_error(C, added, Part::kFull), tol);
+    // C = C0' + L R from C0 stored transposed: the same sums as product_plus on a transposed
+    // copy, to the last bit.
+    {
+      const Eigen::Matrix<double, M, N> C0t = C0.transpose();
+      Eigen::Matrix<double, N, M> copied;
+      detail::product_plus(C0, L, R, copied);
+      C = random_matrix<N, M>(rng);
+      detail::transposed_start_product_plus(C0t, L, R, C);
+      EXPECT_LE(max_error(C, added, Part::kFull), tol);
+      EXPECT_EQ(max_error(C, copied, Part::kFull), 0.0);
+      detail::Broadcast<K, M> Rp;
+      Rp.set(R);
+      C = random_matrix<N, M>(rng);
+      detail::transposed_start_product_plus<Side::kBroadcast>(C0t, L, Rp, C);
+      EXPECT_EQ(max_error(C, copied, Part::kFull), 0.0);
+    }
 
     if constexpr (N == M) {
       C = random_matrix<N, M>(rng);
@@ -190,8 +206,16 @@ void check_probe(std::mt19937& rng) {
       probe.add(Mb);
       probe.add(other);
       EXPECT_FALSE(probe.finite()) << "entry " << i << " = " << b;
+      detail::FiniteProbe by_entries;  // the same test, reading entry by entry
+      by_entries.add(other);
+      by_entries.add_entries(Mb);
+      EXPECT_FALSE(by_entries.finite()) << "entry " << i << " = " << b;
     }
   }
+  detail::FiniteProbe by_entries;
+  by_entries.add_entries(M);
+  by_entries.add_entries(other);
+  EXPECT_TRUE(by_entries.finite());
 }
 
 TEST(FiniteProbe, DetectsEveryNonFiniteEntry) {
@@ -202,6 +226,33 @@ TEST(FiniteProbe, DetectsEveryNonFiniteEntry) {
   check_probe<3, 1>(rng);
   check_probe<1, 1>(rng);
   check_probe<5, 1>(rng);
+}
+
+// The scalar kernels (y = A x, a'b, max |v_i|) against Eigen.
+template <int N, int K>
+void check_scalar_kernels(std::mt19937& rng) {
+  SCOPED_TRACE(testing::Message() << N << " x " << K);
+  for (int rep = 0; rep < 20; ++rep) {
+    const Eigen::Matrix<double, N, K> A = random_matrix<N, K>(rng);
+    const Eigen::Matrix<double, K, 1> x = random_matrix<K, 1>(rng);
+    const Eigen::Matrix<double, K, 1> y = random_matrix<K, 1>(rng);
+    Eigen::Matrix<double, N, 1> Ax = random_matrix<N, 1>(rng);
+    detail::scalar_product(A, x, Ax);
+    EXPECT_LE((Ax - A * x).cwiseAbs().maxCoeff(), 1e-14 * K);
+    EXPECT_NEAR(detail::scalar_dot(x, y), x.dot(y), 1e-14 * K);
+    EXPECT_EQ(detail::abs_max_entry(x), x.cwiseAbs().maxCoeff());  // exact: no rounding
+    const Eigen::Matrix<double, K, 1> negated = -x;
+    EXPECT_EQ(detail::abs_max_entry(negated), x.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(SmallProducts, ScalarKernelsMatchEigen) {
+  std::mt19937 rng(11);
+  check_scalar_kernels<3, 3>(rng);  // k = -Quu^-1 Qu, Quu k
+  check_scalar_kernels<2, 2>(rng);
+  check_scalar_kernels<1, 1>(rng);
+  check_scalar_kernels<6, 3>(rng);
+  check_scalar_kernels<4, 5>(rng);
 }
 
 // The unrolled inverse of a small SPD matrix plus a shift, and its negative, against Eigen's
