@@ -107,6 +107,11 @@ void dual_update(const Eigen::Ref<const Eigen::VectorXd>& g,
                  double eta,
                  Eigen::Ref<Eigen::VectorXd> log_theta) {
   check_term("dual_update", g.size(), log_theta.size(), eta);
+  if (g.size() == 2) {
+    // The same arithmetic with one exp instead of two (hinges, |.| and other two-piece terms).
+    dual_update2(g[0], g[1], eta, log_theta.data());
+    return;
+  }
   double z_max = 0.0;
   argmax_exponent(g, log_theta, eta, &z_max);
   const double log_sum = std::log(shifted_sum(g, log_theta, eta, z_max));

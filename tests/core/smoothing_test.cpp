@@ -6,11 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 
@@ -226,43 +228,139 @@ TEST(Smoothing, DualUpdateNeverLosesAWeightAndLetsItRecover) {
   EXPECT_GT(weights(log_theta)[1], 0.99);
 }
 
-// The two-piece update must give dual_update's numbers to the last bit (TRON's results do not
-// depend on which path a term takes): random pieces over many scales, ties, gaps that
-// underflow a weight, log-weights at the floor, and non-finite pieces.
-TEST(Smoothing, TwoPieceDualUpdateIsBitIdenticalToTheGeneralOne) {
+// The dual update in long double, straight from its definition: log of theta_j exp(g_j / eta)
+// normalised, with the largest exponent z_j = log theta_j + g_j / eta shifted out (so that no
+// exp overflows) and floored at kMinLogWeight as the kernel does. Finite inputs only.
+std::vector<long double> reference_dual_update(const std::vector<double>& g, double eta,
+                                               const std::vector<double>& log_theta) {
+  std::vector<long double> z(g.size());
+  for (std::size_t j = 0; j < g.size(); ++j) {
+    z[j] = static_cast<long double>(log_theta[j]) + static_cast<long double>(g[j]) / eta;
+  }
+  const long double z_max = *std::max_element(z.begin(), z.end());
+  long double sum = 0.0L;
+  for (const long double zj : z) sum += std::exp(zj - z_max);
+  std::vector<long double> updated(g.size());
+  for (std::size_t j = 0; j < g.size(); ++j) {
+    updated[j] = std::max(z[j] - z_max - std::log(sum), static_cast<long double>(kMinLogWeight));
+  }
+  return updated;
+}
+
+// The scale the update's rounding is relative to: its inputs' exponents (rounding g_j / eta
+// and log theta_j + g_j / eta, then subtracting the largest, costs eps times these) plus the
+// log of the sum (at most log K, here below 1 + |z|). A log-weight near 0 (the dominant piece,
+// -log(1 + exp(-gap))) is accurate to eps in absolute terms, not relative to itself.
+long double update_scale(const std::vector<double>& g, double eta,
+                         const std::vector<double>& log_theta) {
+  long double scale = 1.0L;
+  for (std::size_t j = 0; j < g.size(); ++j) {
+    scale += std::abs(static_cast<long double>(g[j]) / eta) +
+             std::abs(static_cast<long double>(log_theta[j]));
+  }
+  return scale;
+}
+
+// dual_update (every K) and dual_update2 against the long-double reference: each log-weight
+// within 4 eps of the update's scale (the worst seen is 1.25 eps), over random pieces of many
+// scales, ties, weights that underflow, log-weights at the floor and unnormalised ones.
+TEST(Smoothing, DualUpdateMatchesALongDoubleReference) {
   std::mt19937 rng(21);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_int_distribution<int> exponent(-300, 300);
-  const double inf = std::numeric_limits<double>::infinity();
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  auto same = [](double a, double b) {
-    return (std::isnan(a) && std::isnan(b)) || (a == b && std::signbit(a) == std::signbit(b));
-  };
-  auto check = [&](double g1, double g2, double eta, double l1, double l2) {
-    Eigen::Vector2d general(l1, l2);
-    dual_update(Eigen::Vector2d(g1, g2), eta, general);
-    double fast[2] = {l1, l2};
-    dual_update2(g1, g2, eta, fast);
-    EXPECT_TRUE(same(general[0], fast[0]) && same(general[1], fast[1]))
-        << "g = (" << g1 << ", " << g2 << "), eta = " << eta << ", log theta = (" << l1 << ", "
-        << l2 << "): general (" << general[0] << ", " << general[1] << "), two-piece ("
-        << fast[0] << ", " << fast[1] << ")";
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double eps = std::numeric_limits<double>::epsilon();
+  int checked = 0;
+  auto check = [&](const std::vector<double>& g, double eta, const std::vector<double>& lt) {
+    const std::vector<long double> truth = reference_dual_update(g, eta, lt);
+    const long double bound = 4.0L * eps * update_scale(g, eta, lt);
+    const Eigen::Index k = static_cast<Eigen::Index>(g.size());
+    Eigen::VectorXd general = Eigen::Map<const Eigen::VectorXd>(lt.data(), k);
+    dual_update(Eigen::Map<const Eigen::VectorXd>(g.data(), k), eta, general);
+    std::vector<Eigen::VectorXd> results{general};
+    if (k == 2) {
+      Eigen::VectorXd fast = Eigen::Map<const Eigen::VectorXd>(lt.data(), k);
+      dual_update2(g[0], g[1], eta, fast.data());
+      results.push_back(fast);
+    }
+    for (const Eigen::VectorXd& result : results) {
+      for (Eigen::Index j = 0; j < k; ++j) {
+        ASSERT_GE(result[j], kMinLogWeight);
+        ASSERT_LE(std::abs(result[j] - truth[j]), bound)
+            << "K = " << k << ", piece " << j << ": g = (" << g[0] << ", " << g[1]
+            << ", ...), eta = " << eta << ", log theta = (" << lt[0] << ", " << lt[1]
+            << ", ...): " << result[j] << " vs " << static_cast<double>(truth[j]) << " (error "
+            << static_cast<double>(4.0L * std::abs(result[j] - truth[j]) / bound)
+            << " eps of the scale)";
+      }
+    }
+    ++checked;
   };
   for (int trial = 0; trial < 20000; ++trial) {
+    const int k = trial % 4 == 3 ? 3 : 2;
     const double scale = std::ldexp(1.0, exponent(rng) / 10);
     const double eta = std::ldexp(1.0, exponent(rng) / 8);
-    const double g1 = scale * normal(rng);
-    const double g2 = trial % 7 == 0 ? g1 : (trial % 5 == 0 ? -g1 : scale * normal(rng));
-    const Eigen::VectorXd lt = log_weights(random_simplex(2, rng));
-    const double l2 = trial % 11 == 0 ? kMinLogWeight : lt[1];
-    check(g1, g2, eta, lt[0], l2);
+    std::vector<double> g(k), theta(k), lt(k);
+    for (int j = 0; j < k; ++j) g[j] = scale * normal(rng);
+    if (trial % 7 == 0) g[1] = g[0];   // tie
+    if (trial % 5 == 0) g[1] = -g[0];  // |.|
+    double total = 0.0;
+    for (int j = 0; j < k; ++j) total += theta[j] = uniform(rng) + 1e-3;
+    for (int j = 0; j < k; ++j) lt[j] = std::log(theta[j] / total);
+    if (trial % 11 == 0) lt[1] = kMinLogWeight;
+    if (trial % 13 == 0) lt[0] = -1e3 * uniform(rng);  // given duals need not be normalised
+    check(g, eta, lt);
   }
-  for (const double g : {0.0, -0.0, 1e308, -1e308, inf, -inf, nan}) {
-    for (const double eta : {1e-300, 1e-8, 1.0, 1e300}) {
-      check(g, -g, eta, std::log(0.5), std::log(0.5));
-      check(g, 1.0, eta, 0.0, kMinLogWeight);
-      check(1.0, g, eta, kMinLogWeight, 0.0);
+  const double half = std::log(0.5);
+  for (const double eta : {1e-300, 1e-12, 1e-3, 1.0, 1e3, 1e300}) {
+    // Ties: equal weights stay equal (exactly), at log(1/2).
+    for (const double g : {0.0, -0.0, 1.0, -7.5, 1e-300, 1e8}) {  // g / eta finite
+      check({g, g}, eta, {half, half});
+      double tied[2] = {half, half};
+      dual_update2(g, g, eta, tied);
+      EXPECT_EQ(tied[0], tied[1]);
     }
+    // A log-weight at the floor, behind and ahead.
+    check({0.0, 1.0}, eta, {0.0, kMinLogWeight});
+    check({1.0, 0.0}, eta, {0.0, kMinLogWeight});
+    check({1.0, 0.0, 0.5}, eta, {half, kMinLogWeight, half});
+  }
+  // A weight that underflows (exp(-2000) = 0) keeps a finite log-weight, and at the floor it
+  // stays there exactly.
+  check({0.0, -2000.0}, 1.0, {half, half});
+  check({1e12, -1e12}, 1e-12, {half, half});
+  double floored[2] = {0.0, kMinLogWeight};
+  dual_update2(1.0, 0.0, 1.0, floored);
+  EXPECT_EQ(floored[0], 0.0);
+  EXPECT_EQ(floored[1], kMinLogWeight);
+  EXPECT_EQ(checked, 20000 + 6 * (6 + 3) + 2);
+
+  // Non-finite pieces, as documented: a NaN or +inf piece (or exponent: g / eta overflowing)
+  // makes every log-weight NaN, for the solvers' isfinite checks; a -inf piece gets the floor
+  // and the other piece all the weight.
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto update = [](double g1, double g2, double eta, double l1, double l2, bool through_dual_update) {
+    Eigen::Vector2d lt(l1, l2);
+    if (through_dual_update) {
+      dual_update(Eigen::Vector2d(g1, g2), eta, lt);
+    } else {
+      dual_update2(g1, g2, eta, lt.data());
+    }
+    return lt;
+  };
+  for (const bool general : {true, false}) {
+    SCOPED_TRACE(general ? "dual_update" : "dual_update2");
+    for (const double eta : {1e-300, 1.0, 1e300}) {
+      for (const double bad : {nan, inf}) {
+        EXPECT_TRUE(update(bad, 1.0, eta, half, half, general).array().isNaN().all());
+        EXPECT_TRUE(update(1.0, bad, eta, half, half, general).array().isNaN().all());
+        EXPECT_TRUE(update(bad, -bad, eta, half, half, general).array().isNaN().all());
+      }
+      EXPECT_EQ(update(-inf, 1.0, eta, half, half, general), Eigen::Vector2d(kMinLogWeight, 0.0));
+      EXPECT_EQ(update(1.0, -inf, eta, half, half, general), Eigen::Vector2d(0.0, kMinLogWeight));
+    }
+    EXPECT_TRUE(update(1e300, 0.0, 1e-300, half, half, general).array().isNaN().all());
   }
 }
 

@@ -50,6 +50,7 @@ double smooth_max_value(const Eigen::Ref<const Eigen::VectorXd>& g,
 /// (log_theta becomes log lambda, normalised, floored at kMinLogWeight). Same checks as
 /// smooth_max. The result is on the simplex: exp(log_theta) sums to 1 up to rounding, and every
 /// log-weight stays finite, so a piece that becomes active later can regain weight.
+/// A term of two pieces goes through dual_update2 (the same numbers, one exp fewer).
 void dual_update(const Eigen::Ref<const Eigen::VectorXd>& g,
                  double eta,
                  Eigen::Ref<Eigen::VectorXd> log_theta);
