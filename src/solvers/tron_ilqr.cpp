@@ -81,6 +81,17 @@ constexpr double kSmallestCostScale = 1e-30;
 // horizon); the later iterate of a tie is kept (its duals are further along).
 constexpr double kObjectiveTie = 1e-12;
 
+// complementarity + sum_j theta_j (top - g_j) over the K pieces g of a term below `top` (the
+// largest; the active piece adds nothing), added piece by piece, with theta_j =
+// exp(log theta_j) of normalised log-weights (as dual_update leaves them).
+double add_complementarity(double complementarity, const double* g, const double* log_theta,
+                           Eigen::Index K, double top) {
+  for (Eigen::Index j = 0; j < K; ++j) {
+    if (g[j] < top) complementarity += std::exp(log_theta[j]) * (top - g[j]);
+  }
+  return complementarity;
+}
+
 }  // namespace
 
 double tron_cost_scale(const TronIlqrOptions& options, double best_objective) {
@@ -142,12 +153,12 @@ class TronIlqrWorkspace {
         if (update && e.kind == detail::TermKind::kControlAbs) {
           // |a u_j| (an L1 cost): the pieces (a u_j, -a u_j) without the term's virtual call
           // and the two-piece update; the same numbers as the general path below.
-          const double g1 = e.a * u(e.index, t), g2 = -g1;
+          const double g1 = e.a * u(e.index, t);
+          const double pieces[2] = {g1, -g1};
           double* log_theta = duals.log_theta(t, i).data();
-          core::dual_update2(g1, g2, eta, log_theta);
-          const double top = std::max(g1, g2);
-          if (g1 < top) complementarity += std::exp(log_theta[0]) * (top - g1);
-          if (g2 < top) complementarity += std::exp(log_theta[1]) * (top - g2);
+          core::dual_update2(pieces[0], pieces[1], eta, log_theta);
+          complementarity = add_complementarity(complementarity, pieces, log_theta, 2,
+                                                std::max(pieces[0], pieces[1]));
           continue;
         }
         const ocp::MaxTerm& term = cost.max_term(i);
@@ -163,9 +174,8 @@ class TronIlqrWorkspace {
           // dual_update leaves normalised log-weights: theta_j = exp(log theta_j), and the
           // active piece adds nothing.
           core::dual_update(gi, eta, log_theta);
-          for (Eigen::Index j = 0; j < gi.size(); ++j) {
-            if (gi[j] < top) complementarity += std::exp(log_theta[j]) * (top - gi[j]);
-          }
+          complementarity =
+              add_complementarity(complementarity, gi.data(), log_theta.data(), gi.size(), top);
         } else {
           // Given duals need not be normalised.
           const double shift = log_theta.maxCoeff();
