@@ -482,7 +482,9 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
       const double decrease = J - J_trial;
       const double J_old = J;
       u = u_trial_;
-      x = x_trial_;
+      // An interpolated trial's x is not kept: rollout_derivatives() below rolls u out into x
+      // (from x0, writing each column before reading it; nothing reads x before that).
+      if (!interpolated) x = x_trial_;
       J = J_trial;
       last_objective = J;
       out.objective = J;
@@ -494,7 +496,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
         gnorm = adjoint(d_, hessians_next);
         counters.times.derivatives_s += seconds_since(adjoint_start);
       } else if (interpolated) {
-        // x is the interpolated trial: roll u out again (within the derivatives pass), and
+        // The step was interpolated: roll u out into x (within the derivatives pass), and
         // take the objective there (it differs from J_trial by rounding).
         J = rollout_derivatives(objective, u, x, &gnorm, hessians_next);
         if (!std::isfinite(J) || !rollout_finite(x)) gnorm = std::numeric_limits<double>::quiet_NaN();
