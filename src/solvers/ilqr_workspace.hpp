@@ -674,7 +674,8 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   }
 
   // Rolls u out into x with the derivatives along the way (into d_); returns the objective
-  // and sets *gnorm as derivatives() does.
+  // and sets *gnorm as derivatives() does. For run() only, which has pointed u_linearized_
+  // and x_linearized_ at its (u, x) already.
   double rollout_derivatives(StageObjective& objective,
                              const ocp::ControlTrajectory& u,
                              ocp::StateTrajectory& x,
@@ -682,8 +683,6 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
                              bool hessians = true) {
     const Clock::time_point start = Clock::now();
     const ocp::Dynamics& dynamics = problem_.dynamics();
-    u_linearized_ = &u;
-    x_linearized_ = &x;
     const Pass pass = hessians ? Pass::kDerivatives : Pass::kGradient;
     x.col(0) = problem_.x0();
     rollout_probe_.setZero();
