@@ -17,13 +17,17 @@ namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
-void* operator new(std::size_t size) {
+// The replacements are kept out of line (as the standard requires them to be non-inline):
+// inlined into a caller, the delete's free() would meet an operator new there, which GCC
+// reports as a mismatched pair (-Wmismatched-new-delete, seen with the sanitizers). The
+// library's array forms call these.
+[[gnu::noinline]] void* operator new(std::size_t size) {
   ++g_allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace tron::core {
 namespace {
