@@ -1164,7 +1164,7 @@ class IlqrWorkspaceT final : public IlqrWorkspace {
   VecX p_, p_next_;
   VecU grad_u_;
   VecX dx_;
-  VecU u_step_;  // the trial control of a step (fixed sizes)
+  VecU u_step_;  // the trial control of a step before clamping to the bounds (fixed sizes)
   VecX x_next_fixed_;
   Eigen::LLT<MatUU> llt_;
   MatXX A_;
