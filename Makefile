@@ -29,10 +29,14 @@ demo: deps
 	$(BUILD_DIR)/tron run all --out $(RESULTS)
 	@cat $(RESULTS)/summary.md
 
-# The whole C++ test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+# The whole C++ test suite under AddressSanitizer and UndefinedBehaviorSanitizer. -O1 and
+# line tables only (-g1): instrumenting at -O2 with full debug information takes over twice
+# as long to compile, and the sanitizers' reports need no more than file and line.
 SANITIZE_DIR ?= build-sanitize
+SANITIZE_FLAGS ?= -O1 -g1 -DNDEBUG
 check-sanitize: deps
 	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRON_SANITIZE=address,undefined \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$(SANITIZE_FLAGS)" \
 	  -DTRON_BUILD_BENCHMARKS=OFF -DTRON_BUILD_PYTHON=OFF -DPython3_EXECUTABLE=$(PYTHON)
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
