@@ -8,6 +8,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -266,15 +267,16 @@ void check_spd_inverse(std::mt19937& rng) {
     const double shift = 0.1 * rep;
     Eigen::Matrix<double, N, N> shifted = H;
     shifted.diagonal().array() += shift;
-    const Eigen::Matrix<double, N, N> reference =
-        shifted.llt().solve(Eigen::Matrix<double, N, N>::Identity());
+    // The references at dynamic size, instantiated once for every N.
+    const Eigen::LLT<Eigen::MatrixXd> llt{Eigen::MatrixXd(shifted)};
+    const Eigen::MatrixXd reference = llt.solve(Eigen::MatrixXd::Identity(N, N));
     Eigen::Matrix<double, N, N> inv, neg;
     double lo = 0.0, hi = 0.0;
     ASSERT_TRUE(small_spd_inverse<N>(H, shift, inv, &lo, &hi));
     const double scale = reference.cwiseAbs().maxCoeff();
-    EXPECT_LE((inv - reference).cwiseAbs().maxCoeff(), 1e-9 * scale);
+    EXPECT_LE((Eigen::MatrixXd(inv) - reference).cwiseAbs().maxCoeff(), 1e-9 * scale);
     // The pivots of L D L' are the squared diagonal of the Cholesky factor.
-    const Eigen::VectorXd pivots = shifted.llt().matrixLLT().diagonal().array().square();
+    const Eigen::VectorXd pivots = llt.matrixLLT().diagonal().array().square();
     EXPECT_NEAR(lo, pivots.minCoeff(), 1e-12 * pivots.maxCoeff());
     EXPECT_NEAR(hi, pivots.maxCoeff(), 1e-12 * pivots.maxCoeff());
     ASSERT_TRUE((small_spd_inverse<N, true>(H, shift, neg, &lo, &hi)));
@@ -296,14 +298,67 @@ TEST(SmallSpdInverse, MatchesEigenWithAndWithoutShift) {
   check_spd_inverse<4>(rng);
 }
 
-// Q diag(lambda) Q' with Q a random orthogonal matrix (the Q of a random matrix's QR).
-template <int N>
-Eigen::Matrix<double, N, N> with_eigenvalues(std::mt19937& rng,
-                                             const Eigen::Matrix<double, N, 1>& lambda) {
-  const Eigen::Matrix<double, N, N> Q =
-      Eigen::HouseholderQR<Eigen::Matrix<double, N, N>>(random_matrix<N, N>(rng)).householderQ();
-  Eigen::Matrix<double, N, N> H = Q * lambda.asDiagonal() * Q.transpose();
-  return H.template selfadjointView<Eigen::Lower>();  // exactly symmetric
+using MatrixXld = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+using VectorXld = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+
+// Q diag(lambda) Q' with Q a random orthogonal matrix (the Q of a random matrix's QR). At
+// dynamic size, as everything computed for reference below: only the code under test is
+// instantiated once per N, which keeps this file's compile time down.
+Eigen::MatrixXd with_eigenvalues(std::mt19937& rng, const Eigen::VectorXd& lambda) {
+  const int n = static_cast<int>(lambda.size());
+  std::uniform_real_distribution<double> dist(-2.0, 2.0);
+  Eigen::MatrixXd G(n, n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) G(i, j) = dist(rng);
+  }
+  const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(G).householderQ();
+  const Eigen::MatrixXd H = Q * lambda.asDiagonal() * Q.transpose();
+  return H.selfadjointView<Eigen::Lower>();  // exactly symmetric
+}
+
+// An SPD matrix's inverse and the pivots of its factorisation L D L' (the squared diagonal of
+// its Cholesky factor), in long double, and `moved`: the largest first-order change of a pivot
+// d_j under a backward error |dH| <= eps |L||D||L'|, which is |m_j|' |L||D||L'| |m_j| with m_j
+// row j of L^-1 (m_j' H m_j = d_j).
+struct SpdTruth {
+  bool factorised = false;
+  MatrixXld inverse;
+  VectorXld pivots;
+  long double moved = 0.0L;
+};
+
+// max |a_ij - b_ij| and max |b_ij| by plain loops: GCC 12 warns (-Warray-bounds) on Eigen's
+// unrolled reductions over a 1 x 1 dynamic long double matrix, on a path they do not take.
+long double abs_max_difference(const Eigen::MatrixXd& a, const MatrixXld& b) {
+  long double e = 0.0L;
+  for (Eigen::Index j = 0; j < a.cols(); ++j) {
+    for (Eigen::Index i = 0; i < a.rows(); ++i) {
+      e = std::max(e, std::abs(static_cast<long double>(a(i, j)) - b(i, j)));
+    }
+  }
+  return e;
+}
+
+long double abs_max(const MatrixXld& b) {
+  return abs_max_difference(Eigen::MatrixXd::Zero(b.rows(), b.cols()), b);
+}
+
+SpdTruth spd_truth(const Eigen::MatrixXd& H) {
+  SpdTruth truth;
+  const int n = static_cast<int>(H.rows());
+  const Eigen::LLT<MatrixXld> llt(H.cast<long double>());
+  truth.factorised = llt.info() == Eigen::Success;
+  if (!truth.factorised) return truth;
+  truth.inverse = llt.solve(MatrixXld::Identity(n, n));
+  const MatrixXld Lc = llt.matrixL();
+  truth.pivots = Lc.diagonal().array().square();
+  const MatrixXld Lc_inv = Lc.triangularView<Eigen::Lower>().solve(MatrixXld::Identity(n, n));
+  const MatrixXld G = Lc.cwiseAbs() * Lc.cwiseAbs().transpose();
+  for (int j = 0; j < n; ++j) {
+    const VectorXld m = std::sqrt(truth.pivots[j]) * Lc_inv.row(j).cwiseAbs().transpose();
+    truth.moved = std::max(truth.moved, m.dot(G * m));
+  }
+  return truth;
 }
 
 // Random SPD matrices of condition numbers 1 to 1e12 and scales 1e-6 to 1e6: the inverse
@@ -314,7 +369,6 @@ Eigen::Matrix<double, N, N> with_eigenvalues(std::mt19937& rng,
 template <int N>
 void check_spd_inverse_conditioned(std::mt19937& rng) {
   SCOPED_TRACE(N);
-  using MatL = Eigen::Matrix<long double, N, N>;
   constexpr double eps = std::numeric_limits<double>::epsilon();
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   double worst = 0.0;  // largest error / (kappa eps) seen
@@ -322,41 +376,32 @@ void check_spd_inverse_conditioned(std::mt19937& rng) {
   for (const double kappa : {1.0, 1e3, 1e6, 1e9, 1e12}) {
     for (int rep = 0; rep < 200; ++rep) {
       const double scale = std::pow(10.0, -6.0 + 12.0 * unit(rng));
-      Eigen::Matrix<double, N, 1> lambda;
+      Eigen::VectorXd lambda(N);
       for (int i = 0; i < N; ++i) {
         // log-uniform in [1 / kappa, 1], with both ends taken.
         const double e = i == 0 ? 0.0 : i == N - 1 ? 1.0 : unit(rng);
         lambda[i] = scale * std::pow(kappa, -e);
       }
-      const Eigen::Matrix<double, N, N> H = with_eigenvalues<N>(rng, lambda);
-      const Eigen::LLT<MatL> truth_llt(H.template cast<long double>());
-      ASSERT_EQ(truth_llt.info(), Eigen::Success);
-      const MatL truth = truth_llt.solve(MatL::Identity());
+      const Eigen::Matrix<double, N, N> H = with_eigenvalues(rng, lambda);
+      const SpdTruth truth = spd_truth(H);
+      ASSERT_TRUE(truth.factorised);
       Eigen::Matrix<double, N, N> inv, neg;
       double lo = 0.0, hi = 0.0;
       ASSERT_TRUE(small_spd_inverse<N>(H, 0.0, inv, &lo, &hi)) << "kappa " << kappa;
-      const long double norm = truth.cwiseAbs().maxCoeff();
-      const double err =
-          static_cast<double>((inv.template cast<long double>() - truth).cwiseAbs().maxCoeff() / norm);
+      const long double norm = abs_max(truth.inverse);
+      const double err = static_cast<double>(abs_max_difference(inv, truth.inverse) / norm);
       const double kappa_h = static_cast<double>(norm * H.cwiseAbs().maxCoeff());  // >= kappa/N
       worst = std::max(worst, err / (kappa_h * eps));
       EXPECT_LE(err, 4.0 * N * kappa_h * eps + 4.0 * eps) << "kappa " << kappa << " scale " << scale;
-      // The pivots d_j (squares of the Cholesky diagonal) to first order within what a
-      // backward error |dH| <= c eps |L||D||L'| of the factorisation moves them:
-      // |m_j|' |L||D||L'| |m_j| times c eps, with m_j row j of L^-1 (m_j' H m_j = d_j).
-      const MatL Lc = truth_llt.matrixL();
-      const Eigen::Matrix<long double, N, 1> d = Lc.diagonal().array().square();
-      const MatL Lc_inv = Lc.template triangularView<Eigen::Lower>().solve(MatL::Identity());
-      const MatL G = Lc.cwiseAbs() * Lc.cwiseAbs().transpose();
-      long double moved = 0.0L;
-      for (int j = 0; j < N; ++j) {
-        const Eigen::Matrix<long double, 1, N> m = std::sqrt(d[j]) * Lc_inv.row(j).cwiseAbs();
-        moved = std::max(moved, (m * G * m.transpose())(0, 0));
-      }
-      const double tol = 2.0 * (N + 1) * eps * static_cast<double>(moved);
-      worst_pivot = std::max(worst_pivot, std::abs(lo - static_cast<double>(d.minCoeff())) / (eps * static_cast<double>(moved)));
-      EXPECT_NEAR(lo, static_cast<double>(d.minCoeff()), tol) << "kappa " << kappa;
-      EXPECT_NEAR(hi, static_cast<double>(d.maxCoeff()), tol) << "kappa " << kappa;
+      // The pivots to first order within what the factorisation's backward error moves them.
+      const double moved = static_cast<double>(truth.moved);
+      const long double* d = truth.pivots.data();
+      const double d_min = static_cast<double>(*std::min_element(d, d + N));
+      const double d_max = static_cast<double>(*std::max_element(d, d + N));
+      const double tol = 2.0 * (N + 1) * eps * moved;
+      worst_pivot = std::max(worst_pivot, std::abs(lo - d_min) / (eps * moved));
+      EXPECT_NEAR(lo, d_min, tol) << "kappa " << kappa;
+      EXPECT_NEAR(hi, d_max, tol) << "kappa " << kappa;
       ASSERT_TRUE((small_spd_inverse<N, true>(H, 0.0, neg, &lo, &hi)));
       EXPECT_EQ((neg + inv).cwiseAbs().maxCoeff(), 0.0);
     }
@@ -366,11 +411,11 @@ void check_spd_inverse_conditioned(std::mt19937& rng) {
   if (N == 1) return;
   for (const double delta : {1.0, 1e-3, 1e-6, 1e-9}) {
     for (int rep = 0; rep < 100; ++rep) {
-      Eigen::Matrix<double, N, 1> lambda;
+      Eigen::VectorXd lambda(N);
       for (int i = 0; i < N; ++i) lambda[i] = std::pow(10.0, -3.0 * unit(rng));
       lambda[0] = 1.0;
       lambda[N - 1] = -delta;  // one negative eigenvalue
-      const Eigen::Matrix<double, N, N> H = with_eigenvalues<N>(rng, lambda);
+      const Eigen::Matrix<double, N, N> H = with_eigenvalues(rng, lambda);
       Eigen::Matrix<double, N, N> inv;
       double lo = 0.0, hi = 0.0;
       EXPECT_FALSE(small_spd_inverse<N>(H, 0.0, inv, &lo, &hi)) << "delta " << delta;
