@@ -30,14 +30,19 @@ using detail::Combine;
 using detail::Part;
 using detail::Side;
 
-template <int R, int C>
-Eigen::Matrix<double, R, C> random_matrix(std::mt19937& rng) {
+// Entries uniform in [-2, 2], drawn column by column.
+Eigen::MatrixXd random_matrix(std::mt19937& rng, int rows, int cols) {
   std::uniform_real_distribution<double> dist(-2.0, 2.0);
-  Eigen::Matrix<double, R, C> M;
-  for (int j = 0; j < C; ++j) {
-    for (int i = 0; i < R; ++i) M(i, j) = dist(rng);
+  Eigen::MatrixXd M(rows, cols);
+  for (int j = 0; j < cols; ++j) {
+    for (int i = 0; i < rows; ++i) M(i, j) = dist(rng);
   }
   return M;
+}
+
+template <int R, int C>
+Eigen::Matrix<double, R, C> random_matrix(std::mt19937& rng) {
+  return random_matrix(rng, R, C);
 }
 
 // Largest |a - b| over the entries the part covers (row >= column for kLower).
@@ -306,11 +311,7 @@ using VectorXld = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
 // instantiated once per N, which keeps this file's compile time down.
 Eigen::MatrixXd with_eigenvalues(std::mt19937& rng, const Eigen::VectorXd& lambda) {
   const int n = static_cast<int>(lambda.size());
-  std::uniform_real_distribution<double> dist(-2.0, 2.0);
-  Eigen::MatrixXd G(n, n);
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) G(i, j) = dist(rng);
-  }
+  const Eigen::MatrixXd G = random_matrix(rng, n, n);
   const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(G).householderQ();
   const Eigen::MatrixXd H = Q * lambda.asDiagonal() * Q.transpose();
   return H.selfadjointView<Eigen::Lower>();  // exactly symmetric
