@@ -83,12 +83,12 @@ void reject_tron_only_options(const SolveSettings& s, const char* solver) {
 template <class Options>
 void apply_schedule_and_reporting(const SolveSettings& s, std::ostream* log, Options& options) {
   if (!std::isnan(s.eta)) {
-    options.eta_initial = s.eta;
+    options.schedule.eta_initial = s.eta;
     // A small --eta alone should not clash with the default floor of the schedule.
-    if (std::isnan(s.eta_min)) options.eta_min = std::min(options.eta_min, s.eta);
+    if (std::isnan(s.eta_min)) options.schedule.eta_min = std::min(options.schedule.eta_min, s.eta);
   }
-  if (!std::isnan(s.eta_decrease)) options.eta_decrease = s.eta_decrease;
-  if (!std::isnan(s.eta_min)) options.eta_min = s.eta_min;
+  if (!std::isnan(s.eta_decrease)) options.schedule.eta_decrease = s.eta_decrease;
+  if (!std::isnan(s.eta_min)) options.schedule.eta_min = s.eta_min;
   if (!std::isnan(s.time_limit_s)) options.time_limit_s = s.time_limit_s;
   options.log = log;
   options.verbosity = s.verbosity;

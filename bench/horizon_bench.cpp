@@ -45,8 +45,8 @@ void BM_TronIlqrSatelliteHorizon(benchmark::State& state) {
   options.max_inner_iterations = 3;
   options.gap_tolerance = 0.0;
   options.stationarity_tolerance = 0.0;
-  options.inner_tolerance_initial = 0.0;
-  options.inner_tolerance_min = 0.0;
+  options.schedule.inner_tolerance_initial = 0.0;
+  options.schedule.inner_tolerance_min = 0.0;
   options.inner.relative_decrease_tolerance = 0.0;
   tron::solvers::TronIlqr solver(problem, options);
   const tron::ocp::ControlTrajectory u0 = task.initial_controls();

@@ -58,7 +58,7 @@ void ilqr_iteration_task(benchmark::State& state) {
   const tron::solvers::TronIlqrOptions options = task.tron_options();
   tron::ocp::DualWeights duals(problem);
   duals.set_all(options.initial_theta);
-  tron::solvers::SmoothedObjective smoothed(problem, duals, options.eta_initial);
+  tron::solvers::SmoothedObjective smoothed(problem, duals, options.schedule.eta_initial);
   tron::solvers::Ilqr ilqr(problem, smoothed, options.inner);
   const Eigen::MatrixXd u_start = task.initial_controls();
   Eigen::MatrixXd u = u_start, x;
@@ -113,8 +113,8 @@ BENCHMARK(BM_TronSatellite_Defaults)->Unit(benchmark::kMillisecond);
 // The paper's settings: eta = 0.1 fixed, duals 0.5, 300 outer iterations.
 void BM_TronSatellite_PaperSettings(benchmark::State& state) {
   tron::solvers::TronIlqrOptions options;
-  options.eta_initial = 0.1;
-  options.eta_decrease = 1.0;
+  options.schedule.eta_initial = 0.1;
+  options.schedule.eta_decrease = 1.0;
   options.initial_theta = Eigen::Vector2d(0.5, 0.5);
   run_tron(state, options);
 }
@@ -123,7 +123,7 @@ BENCHMARK(BM_TronSatellite_PaperSettings)->Unit(benchmark::kMillisecond);
 // eta starting at the paper's 0.1, then halved (floor 1e-6), duals 0.5.
 void BM_TronSatellite_Eta01Halved(benchmark::State& state) {
   tron::solvers::TronIlqrOptions options;
-  options.eta_initial = 0.1;
+  options.schedule.eta_initial = 0.1;
   options.initial_theta = Eigen::Vector2d(0.5, 0.5);
   run_tron(state, options);
 }

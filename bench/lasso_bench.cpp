@@ -36,7 +36,7 @@ void BM_LassoTronSolveReusedSolver(benchmark::State& state) {
   const core::StructuredObjective& F = paper_lasso();
   core::TronOptions o;
   o.max_iterations = 100;
-  o.eta_decrease = 0.9;
+  o.schedule.eta_decrease = 0.9;
   o.initial_theta = Eigen::Vector2d(0.5, 0.5);
   o.stationarity_tolerance = 0.0;
   core::Tron tron(F, o);

@@ -83,8 +83,8 @@ int main() {
   // dual update; 100 outer iterations at a fixed eta.
   solvers::TronIlqr::Options options;
   options.max_iterations = 100;
-  options.eta_initial = 0.1;
-  options.eta_decrease = 1.0;
+  options.schedule.eta_initial = 0.1;
+  options.schedule.eta_decrease = 1.0;
   solvers::TronIlqr tron_solver(problem, options);
   const solvers::TrajectoryResult result = tron_solver.solve(u0);
   std::printf("%s\n", result.brief_report().c_str());

@@ -142,23 +142,23 @@ ocp::ControlTrajectory DiffDriveTask::initial_controls() const {
 solvers::TronIlqrOptions DiffDriveTask::tron_options() const {
   solvers::TronIlqrOptions options;
   options.max_iterations = iterations;
-  options.eta_initial = tron_eta;
-  options.eta_decrease = tron_eta_decrease;
-  options.eta_min = std::min(tron_eta_min, tron_eta);
+  options.schedule.eta_initial = tron_eta;
+  options.schedule.eta_decrease = tron_eta_decrease;
+  options.schedule.eta_min = std::min(tron_eta_min, tron_eta);
   options.initial_theta = Eigen::Vector2d(0.9, 0.1);
   options.stationarity_tolerance = tron_stationarity_tolerance;
-  options.inner_tolerance_initial = tron_inner_tolerance;
-  options.inner_tolerance_decrease = tron_inner_tolerance_decrease;
+  options.schedule.inner_tolerance_initial = tron_inner_tolerance;
+  options.schedule.inner_tolerance_decrease = tron_inner_tolerance_decrease;
   return options;
 }
 
 solvers::TronIlqrOptions DiffDriveTask::paper_tron_options() const {
   solvers::TronIlqrOptions options = tron_options();
-  options.eta_initial = options.eta_min = tron_paper_eta;
-  options.eta_decrease = 1.0;
+  options.schedule.eta_initial = options.schedule.eta_min = tron_paper_eta;
+  options.schedule.eta_decrease = 1.0;
   const solvers::TronIlqrOptions library;
-  options.inner_tolerance_initial = library.inner_tolerance_initial;
-  options.inner_tolerance_decrease = library.inner_tolerance_decrease;
+  options.schedule.inner_tolerance_initial = library.schedule.inner_tolerance_initial;
+  options.schedule.inner_tolerance_decrease = library.schedule.inner_tolerance_decrease;
   return options;
 }
 

@@ -92,9 +92,9 @@ core::SolveResult solve_lasso(const core::StructuredObjective& objective,
   if (solver == "tron") {
     core::TronOptions o;
     o.max_iterations = s.iterations;
-    o.eta_initial = s.eta_initial;
-    o.eta_decrease = s.eta_decrease;
-    o.eta_min = std::min(o.eta_min, s.eta_initial);
+    o.schedule.eta_initial = s.eta_initial;
+    o.schedule.eta_decrease = s.eta_decrease;
+    o.schedule.eta_min = std::min(o.schedule.eta_min, s.eta_initial);
     o.initial_theta = Eigen::Vector2d::Constant(s.theta_initial);
     o.stationarity_tolerance = 0.0;  // all 100 iterations, as in the paper's figure
     o.log = log;

@@ -735,14 +735,14 @@ ocp::ControlTrajectory NeedleTask::initial_controls() const {
 solvers::TronIlqrOptions NeedleTask::tron_options() const {
   solvers::TronIlqrOptions options;
   options.max_iterations = iterations;
-  options.eta_initial = tron_eta;
-  options.eta_decrease = tron_eta_decrease;
-  options.eta_min = std::min(tron_eta_min, tron_eta);
+  options.schedule.eta_initial = tron_eta;
+  options.schedule.eta_decrease = tron_eta_decrease;
+  options.schedule.eta_min = std::min(tron_eta_min, tron_eta);
   options.initial_theta = Eigen::Vector2d(0.55, 0.45);
   options.stationarity_tolerance = tron_stationarity_tolerance;
   options.max_inner_iterations = tron_max_inner_iterations;
-  options.inner_tolerance_initial = tron_inner_tolerance;
-  options.inner_tolerance_decrease = tron_inner_tolerance_decrease;
+  options.schedule.inner_tolerance_initial = tron_inner_tolerance;
+  options.schedule.inner_tolerance_decrease = tron_inner_tolerance_decrease;
   // DDP needs the closed-form second derivatives (NeedleDynamics).
   options.inner.second_order_dynamics = tron_second_order && analytic_jacobians;
   options.second_order_from_iteration = tron_second_order_from;
@@ -751,8 +751,8 @@ solvers::TronIlqrOptions NeedleTask::tron_options() const {
 
 solvers::TronIlqrOptions NeedleTask::paper_tron_options() const {
   solvers::TronIlqrOptions options = tron_options();
-  options.eta_initial = options.eta_min = tron_paper_eta;
-  options.eta_decrease = 1.0;
+  options.schedule.eta_initial = options.schedule.eta_min = tron_paper_eta;
+  options.schedule.eta_decrease = 1.0;
   return options;
 }
 

@@ -83,13 +83,13 @@ ocp::ControlTrajectory SatelliteTask::initial_controls() const {
 solvers::TronIlqrOptions SatelliteTask::tron_options() const {
   solvers::TronIlqrOptions options;
   options.max_iterations = iterations;
-  options.eta_initial = tron_eta;
-  options.eta_decrease = tron_eta_decrease;
-  options.eta_min = std::min(tron_eta_min, tron_eta);
+  options.schedule.eta_initial = tron_eta;
+  options.schedule.eta_decrease = tron_eta_decrease;
+  options.schedule.eta_min = std::min(tron_eta_min, tron_eta);
   options.initial_theta = Eigen::Vector2d(0.5, 0.5);
-  options.inner_tolerance_initial = tron_inner_tolerance;
-  options.inner_tolerance_decrease = tron_inner_tolerance_decrease;
-  options.inner_tolerance_min = std::min(options.inner_tolerance_min, tron_inner_tolerance);
+  options.schedule.inner_tolerance_initial = tron_inner_tolerance;
+  options.schedule.inner_tolerance_decrease = tron_inner_tolerance_decrease;
+  options.schedule.inner_tolerance_min = std::min(options.schedule.inner_tolerance_min, tron_inner_tolerance);
   options.gap_tolerance = tron_gap_tolerance;
   options.certify = true;
   return options;
@@ -97,12 +97,12 @@ solvers::TronIlqrOptions SatelliteTask::tron_options() const {
 
 solvers::TronIlqrOptions SatelliteTask::paper_tron_options() const {
   solvers::TronIlqrOptions options = tron_options();
-  options.eta_initial = options.eta_min = tron_paper_eta;
-  options.eta_decrease = 1.0;
+  options.schedule.eta_initial = options.schedule.eta_min = tron_paper_eta;
+  options.schedule.eta_decrease = 1.0;
   const solvers::TronIlqrOptions defaults;
-  options.inner_tolerance_initial = defaults.inner_tolerance_initial;
-  options.inner_tolerance_decrease = defaults.inner_tolerance_decrease;
-  options.inner_tolerance_min = defaults.inner_tolerance_min;
+  options.schedule.inner_tolerance_initial = defaults.schedule.inner_tolerance_initial;
+  options.schedule.inner_tolerance_decrease = defaults.schedule.inner_tolerance_decrease;
+  options.schedule.inner_tolerance_min = defaults.schedule.inner_tolerance_min;
   return options;
 }
 

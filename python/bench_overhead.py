@@ -47,7 +47,7 @@ def satellite_linear_problem():
           -0.960228995455973, 0.2781013279142361, -0.02489834729357783]
     problem = tron.LinearProblem(A, B, x0, 100, R=0.5 * np.eye(3), l1_u=[100.0] * 3,
                                  terminal={"Q": 50.0 * np.eye(6)}, u0=np.ones((100, 3)))
-    problem.solver_options = {"tron": {"eta_initial": 0.1, "eta_min": 0.1, "max_iterations": 300,
+    problem.solver_options = {"tron": {"schedule": {"eta_initial": 0.1, "eta_min": 0.1}, "max_iterations": 300,
                                        "initial_theta": [0.5, 0.5]},
                               "ilqr": {"max_iterations": 300}}
     return problem

@@ -110,7 +110,7 @@ Problem(horizon, x0, dynamics, stage_cost, terminal_cost=None, u0=None, name="")
       .def_property_readonly("is_python", [](const ProblemHolder& p) { return p.python; },
                              "True when a part of the problem calls back into Python.")
       .def_readwrite("solver_options", &ProblemHolder::solver_options,
-                     "Per-solver option overrides applied by tron.solve, e.g. {'tron': {'eta_initial': 0.1}}.")
+                     "Per-solver option overrides applied by tron.solve, e.g. {'tron': {'schedule': {'eta_initial': 0.1}}}.")
       .def("set_control_bounds", &set_bounds, py::arg("u_min") = py::none(),
            py::arg("u_max") = py::none(), R"doc(
 Bounds u_min <= u_t <= u_max (arrays of shape (m,)) on the controls of every step, kept exactly

@@ -186,14 +186,33 @@ OptionField<Options> inner_field(const std::string& solver) {
           [](const Options& o) -> py::object { return options_to_dict(ilqr_numeric_fields(), o.inner); }};
 }
 
-/// TRON's schedule: eta, initial_theta, the inner tolerance and iterations (the same fields in
-/// TronIlqrOptions and AugmentedLagrangianOptions), appended to `table`.
+/// The fields of core::ScheduleOptions (TRON's eta and inner-tolerance schedule).
+OptionTable<core::ScheduleOptions> schedule_numeric_fields() {
+  using O = core::ScheduleOptions;
+  return {double_field("eta_initial", &O::eta_initial),
+          double_field("eta_decrease", &O::eta_decrease),
+          double_field("eta_min", &O::eta_min),
+          double_field("inner_tolerance_initial", &O::inner_tolerance_initial),
+          double_field("inner_tolerance_decrease", &O::inner_tolerance_decrease),
+          double_field("inner_tolerance_min", &O::inner_tolerance_min),
+          double_field("inner_tolerance_eta_ratio", &O::inner_tolerance_eta_ratio)};
+}
+
+/// TRON's `schedule` (a dict of ScheduleOptions fields; those not given keep the solver's
+/// defaults), initial_theta and the inner iterations (the same fields in TronIlqrOptions and
+/// AugmentedLagrangianOptions), appended to `table`.
 template <typename O>
-void add_schedule_fields(OptionTable<O>& table) {
+void add_schedule_fields(OptionTable<O>& table, const std::string& solver) {
   OptionTable<O> schedule = {
-      double_field("eta_initial", &O::eta_initial),
-      double_field("eta_decrease", &O::eta_decrease),
-      double_field("eta_min", &O::eta_min),
+      {"schedule",
+       [solver](O& o, py::handle v, const std::string& w) {
+         if (!py::isinstance<py::dict>(v)) {
+           throw py::type_error(w + ": expected a dict of ScheduleOptions fields");
+         }
+         apply_options(schedule_numeric_fields(), o.schedule, py::reinterpret_borrow<py::dict>(v),
+                       "solve(solver='" + solver + "') option 'schedule'");
+       },
+       [](const O& o) -> py::object { return options_to_dict(schedule_numeric_fields(), o.schedule); }},
       {"initial_theta",
        [](O& o, py::handle v, const std::string& w) {
          o.initial_theta = v.is_none() ? Eigen::VectorXd() : to_vector(v, w, kAnySize);
@@ -202,9 +221,6 @@ void add_schedule_fields(OptionTable<O>& table) {
          if (o.initial_theta.size() == 0) return py::none();
          return vector_to_numpy(o.initial_theta);
        }},
-      double_field("inner_tolerance_initial", &O::inner_tolerance_initial),
-      double_field("inner_tolerance_decrease", &O::inner_tolerance_decrease),
-      double_field("inner_tolerance_min", &O::inner_tolerance_min),
       int_field("max_inner_iterations", &O::max_inner_iterations),
   };
   table.insert(table.end(), schedule.begin(), schedule.end());
@@ -213,11 +229,10 @@ void add_schedule_fields(OptionTable<O>& table) {
 OptionTable<solvers::TronIlqrOptions> tron_fields(SolveExtras* extras) {
   using O = solvers::TronIlqrOptions;
   OptionTable<O> table = {int_field("max_iterations", &O::max_iterations)};
-  add_schedule_fields(table);
+  add_schedule_fields(table, "tron");
   table.insert(table.end(), {
       double_field("stationarity_tolerance", &O::stationarity_tolerance),
       double_field("gap_tolerance", &O::gap_tolerance),
-      double_field("inner_tolerance_eta_ratio", &O::inner_tolerance_eta_ratio),
       bool_field("certify", &O::certify),
       double_field("time_limit_s", &O::time_limit_s),
       inner_field<O>("tron"),
@@ -266,7 +281,7 @@ OptionTable<solvers::AugmentedLagrangianOptions> constrained_fields(SolveExtras*
       int_field("infeasible_patience", &O::infeasible_patience),
       bool_field("constraint_hessians", &O::constraint_hessians),
   };
-  add_schedule_fields(table);
+  add_schedule_fields(table, solver);
   table.insert(table.end(), {
       double_field("time_limit_s", &O::time_limit_s),
       inner_field<O>(solver),

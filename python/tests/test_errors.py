@@ -78,8 +78,8 @@ def test_options_unknown_keywords_and_bad_values():
     problem = small_problem()
     with pytest.raises(TypeError, match="max_iteration"):
         tron.solve(problem, max_iteration=3)
-    with pytest.raises(TypeError, match="eta_initial"):
-        tron.solve(problem, solver="ilqr", eta_initial=0.1)
+    with pytest.raises(TypeError, match="schedule"):
+        tron.solve(problem, solver="ilqr", schedule={"eta_initial": 0.1})
     with pytest.raises(TypeError, match="max_iterations"):
         tron.solve(problem, max_iterations="ten")
     with pytest.raises(TypeError, match="max_iterations"):
@@ -87,12 +87,12 @@ def test_options_unknown_keywords_and_bad_values():
     with pytest.raises(TypeError, match="regularization_typo"):
         tron.solve(problem, inner={"regularization_typo": 1.0})
     with pytest.raises(ValueError, match="eta_decrease"):
-        tron.solve(problem, eta_decrease=1.5)
+        tron.solve(problem, schedule={"eta_decrease": 1.5})
     with pytest.raises(ValueError, match="solver"):
         tron.solve(problem, solver="newton")
     # Valid options are applied: one outer iteration only.
     assert tron.solve(problem, max_iterations=1).iterations == 1
-    assert set(tron.default_options("tron")) >= {"max_iterations", "eta_initial", "inner", "gap_tolerance"}
+    assert set(tron.default_options("tron")) >= {"max_iterations", "schedule", "inner", "gap_tolerance"}
     assert tron.default_options("ilqr")["max_iterations"] == 200
     # The boolean iLQR options, also as TRON's inner options.
     ilqr_defaults = tron.default_options("ilqr")

@@ -17,7 +17,7 @@ def test_satellite_is_the_convex_task_with_its_settings():
     assert (sat.horizon, sat.state_dim, sat.control_dim) == (100, 6, 3)
     assert sat.is_convex_linear()
     np.testing.assert_array_equal(sat.u0, np.ones((100, 3)))
-    assert sat.solver_options["tron"]["eta_initial"] == pytest.approx(100.0)
+    assert sat.solver_options["tron"]["schedule"]["eta_initial"] == pytest.approx(100.0)
     assert sat.solver_options["tron"]["max_iterations"] == 300
 
 

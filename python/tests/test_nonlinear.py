@@ -97,7 +97,8 @@ def test_unicycle_with_l1_controls_matches_the_cpp_problem(variant):
         problem = python_unicycle(jacobian=unicycle_jacobian, derivatives=True)
     else:
         problem = python_unicycle()
-    options = dict(eta_initial=0.1, eta_decrease=0.5, eta_min=1e-6, max_iterations=100)
+    options = dict(schedule=dict(eta_initial=0.1, eta_decrease=0.5, eta_min=1e-6),
+                   max_iterations=100)
     reference = tron.solve(cpp_unicycle(), **options)
     result = tron.solve(problem, **options)
     assert reference.status in ("converged", "max_iterations"), reference.message

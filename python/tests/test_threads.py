@@ -78,7 +78,7 @@ def endless_problem():
 
 
 ENDLESS = dict(max_iterations=100000, stationarity_tolerance=0.0, gap_tolerance=0.0,
-               eta_min=1e-300, time_limit_s=120.0)
+               schedule={"eta_min": 1e-300}, time_limit_s=120.0)
 
 
 def interrupt_main_soon(delay_s, seen):

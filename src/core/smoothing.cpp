@@ -141,6 +141,47 @@ void dual_update2(double g1, double g2, double eta, double* log_theta) {
   log_theta[1] = std::max(s2 - log_sum, kMinLogWeight);
 }
 
+namespace {
+
+// sum_j exp(log_theta_j) (top - g_j) over the pieces below `top`, piece by piece.
+double normalised_complementarity(const double* g, const double* log_theta, Eigen::Index K,
+                                  double top) {
+  double sum = 0.0;
+  for (Eigen::Index j = 0; j < K; ++j) {
+    if (g[j] < top) sum += std::exp(log_theta[j]) * (top - g[j]);
+  }
+  return sum;
+}
+
+}  // namespace
+
+double dual_step(const Eigen::Ref<const Eigen::VectorXd>& g,
+                 double eta,
+                 Eigen::Ref<Eigen::VectorXd> log_theta) {
+  dual_update(g, eta, log_theta);
+  return normalised_complementarity(g.data(), log_theta.data(), g.size(), g.maxCoeff());
+}
+
+double dual_step2(double g1, double g2, double eta, double* log_theta) {
+  dual_update2(g1, g2, eta, log_theta);
+  const double pieces[2] = {g1, g2};
+  return normalised_complementarity(pieces, log_theta, 2, std::max(g1, g2));
+}
+
+double complementarity(const Eigen::Ref<const Eigen::VectorXd>& g,
+                       const Eigen::Ref<const Eigen::VectorXd>& log_theta) {
+  const double top = g.maxCoeff();
+  const double shift = log_theta.maxCoeff();
+  double sum = 0.0;
+  double weighted = 0.0;
+  for (Eigen::Index j = 0; j < g.size(); ++j) {
+    const double w = std::exp(log_theta[j] - shift);
+    sum += w;
+    weighted += w * (top - g[j]);
+  }
+  return weighted / sum;
+}
+
 Eigen::VectorXd log_weights(const Eigen::Ref<const Eigen::VectorXd>& theta) {
   if (theta.size() < 2) {
     throw std::invalid_argument("dual weights: a max-term needs at least 2 weights, got " +

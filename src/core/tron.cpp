@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "tron/core/detail/option_rules.hpp"
 #include "tron/core/iteration_log.hpp"
 #include "tron/core/smoothing.hpp"
 
@@ -22,54 +23,19 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-void rule(std::string& out, const char* field, double value, const char* text) {
-  char line[200];
-  std::snprintf(line, sizeof(line), "TronOptions::%s = %g: %s\n", field, value, text);
-  out += line;
-}
-
 }  // namespace
 
 std::string TronOptions::validate() const {
-  std::string out;
-  if (max_iterations < 1) rule(out, "max_iterations", max_iterations, "must be >= 1");
-  if (!(eta_initial > 0.0) || !std::isfinite(eta_initial)) {
-    rule(out, "eta_initial", eta_initial, "must be finite and > 0");
-  }
-  if (!(eta_decrease > 0.0 && eta_decrease <= 1.0)) {
-    rule(out, "eta_decrease", eta_decrease, "must lie in (0, 1]");
-  }
-  if (!(eta_min > 0.0 && eta_min <= eta_initial)) {
-    rule(out, "eta_min", eta_min, "must lie in (0, eta_initial]");
-  }
-  if (!(inner_tolerance_min >= 0.0)) {
-    rule(out, "inner_tolerance_min", inner_tolerance_min, "must be >= 0");
-  }
-  if (!(inner_tolerance_initial >= inner_tolerance_min) || !std::isfinite(inner_tolerance_initial)) {
-    rule(out, "inner_tolerance_initial", inner_tolerance_initial,
-         "must be finite and >= inner_tolerance_min");
-  }
-  if (!(inner_tolerance_decrease > 0.0 && inner_tolerance_decrease <= 1.0)) {
-    rule(out, "inner_tolerance_decrease", inner_tolerance_decrease, "must lie in (0, 1]");
-  }
-  for (Eigen::Index j = 0; j < initial_theta.size(); ++j) {
-    if (!(initial_theta[j] > 0.0) || !std::isfinite(initial_theta[j])) {
-      char field[48];
-      std::snprintf(field, sizeof(field), "initial_theta[%ld]", static_cast<long>(j));
-      rule(out, field, initial_theta[j], "must be finite and > 0");
-    }
-  }
-  if (initial_theta.size() == 1) {
-    rule(out, "initial_theta.size()", 1, "must be 0 (uniform) or >= 2");
-  }
-  if (!(stationarity_tolerance >= 0.0)) {
-    rule(out, "stationarity_tolerance", stationarity_tolerance, "must be >= 0");
-  }
-  if (!(time_limit_s > 0.0)) rule(out, "time_limit_s", time_limit_s, "must be > 0");
-  std::string inner_problems = inner.validate();
-  if (!inner_problems.empty()) out += "inner: " + inner_problems + "\n";
-  if (!out.empty()) out.pop_back();
-  return out;
+  detail::OptionRules rules("TronOptions::");
+  rules.require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
+  rules.append(schedule.validate("TronOptions::schedule."));
+  detail::require_initial_theta(rules, initial_theta);
+  rules.require(detail::finite_nonnegative(stationarity_tolerance), "stationarity_tolerance",
+                stationarity_tolerance, "must be finite and >= 0");
+  rules.require(time_limit_s > 0.0, "time_limit_s", time_limit_s, "must be > 0");
+  const std::string inner_problems = inner.validate();
+  if (!inner_problems.empty()) rules.append("TronOptions::inner: " + inner_problems);
+  return rules.lines();
 }
 
 /// Everything solve() touches, sized once.
@@ -195,13 +161,13 @@ SolveResult Tron::run(const Eigen::Ref<const Eigen::VectorXd>& y0) {
                  o.stationarity_tolerance * std::max(1.0, std::abs(record.objective))) {
     status = Status::kConverged;
   } else {
-    double eta = o.eta_initial;
-    double eps = o.inner_tolerance_initial;
+    Schedule schedule(o.schedule);
     for (int k = 1; k <= o.max_iterations; ++k) {
       // 1. y^k: Newton on L_eta(., theta^{k-1}), warm-started at y^{k-1}.
       ws.y_previous = ws.y;
+      const double eta = schedule.eta();
       ws.smoothed.set_duals(eta, ws.log_theta);
-      const NewtonReport inner = ws.newton.minimize(ws.smoothed, ws.y, eps);
+      const NewtonReport inner = ws.newton.minimize(ws.smoothed, ws.y, schedule.inner_tolerance());
       result.inner_iterations += inner.iterations;
       result.line_search_steps += inner.line_search_steps;
       result.regularized_steps += inner.regularized_steps;
@@ -252,8 +218,7 @@ SolveResult Tron::run(const Eigen::Ref<const Eigen::VectorXd>& y0) {
         status = Status::kTimeLimit;
         break;
       }
-      eta = std::max(o.eta_min, o.eta_decrease * eta);
-      eps = std::max(o.inner_tolerance_min, o.inner_tolerance_decrease * eps);
+      schedule.advance();
     }
   }
 

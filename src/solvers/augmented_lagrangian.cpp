@@ -13,10 +13,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "dual_update.hpp"
 #include "ilqr_workspace.hpp"
 #include "option_rules.hpp"
 #include "tron/core/iteration_log.hpp"
-#include "tron/core/smoothing.hpp"
 #include "tron/solvers/active_piece_objective.hpp"
 #include "tron/solvers/smoothed_objective.hpp"
 
@@ -41,10 +41,10 @@ std::string AugmentedLagrangianOptions::validate() const {
                 violation_decrease, "must lie in (0, 1]");
   rules.require(infeasible_patience >= 1, "infeasible_patience", infeasible_patience,
                 "must be >= 1");
-  detail::require_eta_schedule(rules, eta_initial, eta_decrease, eta_min);
+  rules.append(schedule.validate("AugmentedLagrangianOptions::schedule."));
   detail::require_initial_theta(rules, initial_theta);
-  detail::require_inner_schedule(rules, inner_tolerance_initial, inner_tolerance_decrease,
-                                 inner_tolerance_min, max_inner_iterations);
+  rules.require(max_inner_iterations >= 1, "max_inner_iterations", max_inner_iterations,
+                "must be >= 1");
   rules.require(time_limit_s > 0.0, "time_limit_s", time_limit_s, "must be > 0");
   rules.require(verbosity >= 0, "verbosity", verbosity, "must be >= 0");
   rules.append(validate_ilqr_options(inner, "AugmentedLagrangianOptions::inner."));
@@ -201,10 +201,6 @@ AdmmOptions inner_admm_options(const AugmentedLagrangianOptions& options) {
   return admm;
 }
 
-int largest_piece_count(const ocp::Problem& problem) {
-  return std::max({1, problem.stage_cost().max_pieces(), problem.terminal_cost().max_pieces()});
-}
-
 const char* solver_name(AugmentedLagrangianInner method) {
   switch (method) {
     case AugmentedLagrangianInner::kTron: return "tron-al";
@@ -225,13 +221,13 @@ class AugmentedLagrangianWorkspace {
         augmented(augmented_problem(problem, state.get())),
         initial_duals(augmented),
         duals(augmented),
-        smoothed(augmented, duals, options.eta_initial),
+        smoothed(augmented, duals, options.schedule.eta_initial),
+        dual_update(augmented, smoothed.term_table()),
         truth(problem),
         values(constraints, problem.horizon()),
         best_u(problem.control_dim(), problem.horizon()),
         best_x(problem.state_dim(), problem.horizon() + 1),
-        u_previous(problem.control_dim(), problem.horizon()),
-        g(largest_piece_count(problem)) {
+        u_previous(problem.control_dim(), problem.horizon()) {
     if (options.initial_theta.size() > 0) {
       try {
         initial_duals.set_all(options.initial_theta);
@@ -274,6 +270,7 @@ class AugmentedLagrangianWorkspace {
   ocp::DualWeights initial_duals;
   ocp::DualWeights duals;
   SmoothedObjective smoothed;
+  detail::DualUpdate dual_update;
   ActivePieceObjective truth;
   std::unique_ptr<Ilqr> inner;
   std::unique_ptr<Admm> admm;
@@ -282,7 +279,6 @@ class AugmentedLagrangianWorkspace {
   ocp::ControlTrajectory best_u;
   ocp::StateTrajectory best_x;
   ocp::ControlTrajectory u_previous;
-  Eigen::VectorXd g;
   double setup_time_s = 0.0;
 };
 
@@ -410,8 +406,7 @@ TrajectoryResult AugmentedLagrangian::solve(const ocp::ControlTrajectory& u0) {
   int outer = 0;
   int inner_total = 0;
   int line_search_steps = 0, rejected_steps = 0;
-  double eta = o.eta_initial;
-  double eps = o.inner_tolerance_initial;
+  core::Schedule schedule(o.schedule);
   double stationarity = kNaN;
   double theta_complementarity = 0.0;
   double constraint_complementarity = 0.0;
@@ -469,8 +464,9 @@ TrajectoryResult AugmentedLagrangian::solve(const ocp::ControlTrajectory& u0) {
         line_search_steps += ws.admm_result.line_search_steps;
         rejected_steps += ws.admm_result.rejected_steps;
       } else {
-        if (tron) ws.smoothed.set_eta(eta);
-        inner_iterations = ws.inner->minimize(u, x, eps, o.max_inner_iterations, &inner_gradient,
+        if (tron) ws.smoothed.set_eta(schedule.eta());
+        inner_iterations = ws.inner->minimize(u, x, schedule.inner_tolerance(),
+                                              o.max_inner_iterations, &inner_gradient,
                                               &inner_status);
       }
       inner_total += inner_iterations;
@@ -486,28 +482,7 @@ TrajectoryResult AugmentedLagrangian::solve(const ocp::ControlTrajectory& u0) {
       }
       // 2. TRON's dual update theta <- softmax(log theta + g / eta), and its complementarity.
       const Clock::time_point dual_start = Clock::now();
-      if (tron) {
-        theta_complementarity = 0.0;
-        for (int t = 0; t <= T; ++t) {
-          const bool terminal = t == T;
-          const ocp::Cost& cost = terminal ? problem.terminal_cost() : problem.stage_cost();
-          for (int i = 0; i < cost.num_max_terms(); ++i) {
-            const ocp::MaxTerm& term = cost.max_term(i);
-            auto gi = ws.g.head(term.num_pieces());
-            if (terminal) {
-              term.values(t, x.col(t), u.col(0).head(0), gi);
-            } else {
-              term.values(t, x.col(t), u.col(t), gi);
-            }
-            auto log_theta = ws.duals.log_theta(t, i);
-            core::dual_update(gi, eta, log_theta);
-            const double top = gi.maxCoeff();
-            for (Eigen::Index j = 0; j < gi.size(); ++j) {
-              theta_complementarity += std::exp(log_theta[j]) * (top - gi[j]);
-            }
-          }
-        }
-      }
+      if (tron) theta_complementarity = ws.dual_update.update(x, u, schedule.eta(), ws.duals);
       // 3. Multipliers and penalty.
       const double previous_violation = violation;
       violation = evaluate_constraints(cs, x, u, ws.values);
@@ -530,7 +505,7 @@ TrajectoryResult AugmentedLagrangian::solve(const ocp::ControlTrajectory& u0) {
       core::IterationRecord r;
       r.iteration = outer;
       r.objective = J;
-      r.eta = tron ? eta : kNaN;
+      r.eta = tron ? schedule.eta() : kNaN;
       r.stationarity = stationarity;
       r.inner_iterations = inner_iterations;
       r.step_norm = (u - ws.u_previous).cwiseAbs().maxCoeff();
@@ -596,8 +571,7 @@ TrajectoryResult AugmentedLagrangian::solve(const ocp::ControlTrajectory& u0) {
         stalled = 0;
       }
       if (outer == o.max_iterations) break;
-      eta = std::max(o.eta_min, o.eta_decrease * eta);
-      eps = std::max(o.inner_tolerance_min, o.inner_tolerance_decrease * eps);
+      schedule.advance();
     }
     if (outer > o.max_iterations) outer = o.max_iterations;
     if (status == core::Status::kMaxIterations) {
@@ -630,7 +604,7 @@ TrajectoryResult AugmentedLagrangian::solve(const ocp::ControlTrajectory& u0) {
   result.stationarity = stationarity;
   if (tron) {
     result.duals = ws.duals;
-    result.final_eta = eta;
+    result.final_eta = schedule.eta();
     result.complementarity = theta_complementarity;
   }
   result.setup_time_s = ws.setup_time_s;

@@ -10,10 +10,10 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "dual_update.hpp"
 #include "ilqr_workspace.hpp"
 #include "option_rules.hpp"
 #include "tron/core/iteration_log.hpp"
-#include "tron/core/smoothing.hpp"
 #include "tron/solvers/active_piece_objective.hpp"
 #include "tron/solvers/lq_certificate.hpp"
 #include "tron/solvers/smoothed_objective.hpp"
@@ -25,14 +25,12 @@ std::string validate_ilqr_options(const IlqrOptions& o, const std::string& prefi
 std::string TronIlqrOptions::validate() const {
   detail::OptionRules rules("TronIlqrOptions::");
   rules.require(max_iterations >= 1, "max_iterations", max_iterations, "must be >= 1");
-  detail::require_eta_schedule(rules, eta_initial, eta_decrease, eta_min);
+  rules.append(schedule.validate("TronIlqrOptions::schedule."));
   rules.require(detail::finite_nonnegative(cost_scale), "cost_scale", cost_scale,
                 "must be finite and >= 0");
   detail::require_initial_theta(rules, initial_theta);
-  detail::require_inner_schedule(rules, inner_tolerance_initial, inner_tolerance_decrease,
-                                 inner_tolerance_min, max_inner_iterations);
-  rules.require(detail::finite_nonnegative(inner_tolerance_eta_ratio),
-                "inner_tolerance_eta_ratio", inner_tolerance_eta_ratio, "must be finite and >= 0");
+  rules.require(max_inner_iterations >= 1, "max_inner_iterations", max_inner_iterations,
+                "must be >= 1");
   rules.require(detail::finite_nonnegative(stationarity_tolerance), "stationarity_tolerance",
                 stationarity_tolerance, "must be finite and >= 0");
   rules.require(detail::finite_nonnegative(gap_tolerance), "gap_tolerance", gap_tolerance,
@@ -69,10 +67,6 @@ void check_duals(const ocp::Problem& problem, const ocp::DualWeights& duals,
   }
 }
 
-int largest_piece_count(const ocp::Problem& problem) {
-  return std::max({1, problem.stage_cost().max_pieces(), problem.terminal_cost().max_pieces()});
-}
-
 // The smallest automatic cost scale: keeps eta and the tolerances positive when the objective
 // is exactly 0.
 constexpr double kSmallestCostScale = 1e-30;
@@ -80,17 +74,6 @@ constexpr double kSmallestCostScale = 1e-30;
 // Objectives within this relative distance of the best are ties (rounding of the sum over the
 // horizon); the later iterate of a tie is kept (its duals are further along).
 constexpr double kObjectiveTie = 1e-12;
-
-// complementarity + sum_j theta_j (top - g_j) over the K pieces g of a term below `top` (the
-// largest; the active piece adds nothing), added piece by piece, with theta_j =
-// exp(log theta_j) of normalised log-weights (as dual_update leaves them).
-double add_complementarity(double complementarity, const double* g, const double* log_theta,
-                           Eigen::Index K, double top) {
-  for (Eigen::Index j = 0; j < K; ++j) {
-    if (g[j] < top) complementarity += std::exp(log_theta[j]) * (top - g[j]);
-  }
-  return complementarity;
-}
 
 }  // namespace
 
@@ -113,11 +96,12 @@ class TronIlqrWorkspace {
   TronIlqrWorkspace(const ocp::Problem& problem, const TronIlqrOptions& options)
       : initial_duals(problem),
         duals(problem),
-        smoothed(problem, duals, options.eta_initial),
+        smoothed(problem, duals, options.schedule.eta_initial),
         inner(problem, smoothed, inner_options(options)),
         truth(problem),
         certificate(problem),
-        g(largest_piece_count(problem)),
+        dual_update(problem, smoothed.term_table()),
+        schedule(options.schedule),
         u_previous(problem.control_dim(), problem.horizon()),
         best_u(problem.control_dim(), problem.horizon()),
         best_x(problem.state_dim(), problem.horizon() + 1),
@@ -135,62 +119,6 @@ class TronIlqrWorkspace {
             e.what() + ")");
       }
     }
-  }
-
-  /// Dual update theta <- softmax(log theta + g / eta) of every term at (x, u) (Algorithm 2,
-  /// line 6) when `update` (else the duals stay); returns the complementarity
-  /// sum_ij theta_ij (max_k g_ik - g_ij) of the (new) duals at (x, u).
-  double update_duals(const ocp::Problem& problem, const ocp::StateTrajectory& x,
-                      const ocp::ControlTrajectory& u, double eta, bool update) {
-    const int T = problem.horizon();
-    const detail::TermTable& table = smoothed.term_table();
-    double complementarity = 0.0;
-    for (int t = 0; t <= T; ++t) {
-      const bool terminal = t == T;
-      const ocp::Cost& cost = terminal ? problem.terminal_cost() : problem.stage_cost();
-      for (int i = 0; i < cost.num_max_terms(); ++i) {
-        const detail::TermEntry& e = table.entry(t, i);
-        if (update && e.kind == detail::TermKind::kControlAbs) {
-          // |a u_j| (an L1 cost): the pieces (a u_j, -a u_j) without the term's virtual call
-          // and the two-piece update; the same numbers as the general path below.
-          const double g1 = e.a * u(e.index, t);
-          const double pieces[2] = {g1, -g1};
-          double* log_theta = duals.log_theta(t, i).data();
-          core::dual_update2(pieces[0], pieces[1], eta, log_theta);
-          complementarity = add_complementarity(complementarity, pieces, log_theta, 2,
-                                                std::max(pieces[0], pieces[1]));
-          continue;
-        }
-        const ocp::MaxTerm& term = cost.max_term(i);
-        auto gi = g.head(term.num_pieces());
-        if (terminal) {
-          term.values(t, x.col(t), u.col(0).head(0), gi);
-        } else {
-          term.values(t, x.col(t), u.col(t), gi);
-        }
-        auto log_theta = duals.log_theta(t, i);
-        const double top = gi.maxCoeff();
-        if (update) {
-          // dual_update leaves normalised log-weights: theta_j = exp(log theta_j), and the
-          // active piece adds nothing.
-          core::dual_update(gi, eta, log_theta);
-          complementarity =
-              add_complementarity(complementarity, gi.data(), log_theta.data(), gi.size(), top);
-        } else {
-          // Given duals need not be normalised.
-          const double shift = log_theta.maxCoeff();
-          double sum = 0.0;
-          double weighted = 0.0;
-          for (Eigen::Index j = 0; j < gi.size(); ++j) {
-            const double w = std::exp(log_theta[j] - shift);
-            sum += w;
-            weighted += w * (top - gi[j]);
-          }
-          complementarity += weighted / sum;
-        }
-      }
-    }
-    return complementarity;
   }
 
   /// Keeps (x, u), its objective J and the current duals as the best iterate when J is the
@@ -230,7 +158,8 @@ class TronIlqrWorkspace {
   Ilqr inner;
   ActivePieceObjective truth;
   LqCertificate certificate;
-  Eigen::VectorXd g;
+  detail::DualUpdate dual_update;
+  core::Schedule schedule;
   ocp::ControlTrajectory u_previous;
   // The best iterate of the current solve (best_iteration -1: none yet).
   ocp::ControlTrajectory best_u;
@@ -387,16 +316,10 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
   int outer = 0;
   int inner_total = 0;
   // eta and the tolerances are in units of the cost scale sigma (tron_cost_scale()).
-  double eta_unit = options_.eta_initial;
-  double eps_unit = options_.inner_tolerance_initial;
-  // The cap applies at a fixed eta (every inner problem as stiff as the first); a decreasing
-  // schedule's own start is kept.
-  if (options_.inner_tolerance_eta_ratio > 0.0 && options_.eta_decrease == 1.0) {
-    eps_unit = std::max(options_.inner_tolerance_min,
-                        std::min(eps_unit, options_.inner_tolerance_eta_ratio * eta_unit));
-  }
+  core::Schedule& schedule = ws.schedule;
+  schedule.restart();
   double sigma = tron_cost_scale(options_, J);
-  double eta = sigma * eta_unit;
+  double eta = sigma * schedule.eta();
   double last_gradient = kNaN;
   DualCheck check;
 
@@ -410,7 +333,7 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
     // Row 0: the initial duals' checks (no stop is tested here, but the bound is kept).
     bool checked0 = certify;
     if (certify && options_.skip_certificates) {
-      checked0 = checks_can_stop(J, ws.update_duals(problem, x, u, eta, false));
+      checked0 = checks_can_stop(J, ws.dual_update.complementarity(x, u, ws.duals));
     }
     if (checked0) check = evaluate_checks(ws.duals, x, u);
     set_row_bound(r0, J, sigma);
@@ -439,9 +362,11 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
         core::Status inner_status = core::Status::kNotRun;
         const int inner_iterations =
             ws.inner_log != nullptr
-                ? ws.inner.minimize(u, x, sigma * eps_unit, options_.max_inner_iterations,
-                                    &last_gradient, &inner_status, ws.inner_row)
-                : ws.inner.minimize(u, x, sigma * eps_unit, options_.max_inner_iterations,
+                ? ws.inner.minimize(u, x, sigma * schedule.inner_tolerance(),
+                                    options_.max_inner_iterations, &last_gradient, &inner_status,
+                                    ws.inner_row)
+                : ws.inner.minimize(u, x, sigma * schedule.inner_tolerance(),
+                                    options_.max_inner_iterations,
                                     &last_gradient, &inner_status);
         inner_total += inner_iterations;
         if (inner_status == core::Status::kNumericalError) {
@@ -454,7 +379,7 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
         }
         // 2. Dual update (line 6), with the complementarity of the new duals.
         const Clock::time_point dual_start = Clock::now();
-        const double complementarity = ws.update_duals(problem, x, u, eta, true);
+        const double complementarity = ws.dual_update.update(x, u, eta, ws.duals);
         result.times.dual_update_s += seconds_since(dual_start);
         J = ws.truth.total(x, u);
         // 3. Stationarity with the new duals (= the weights at the inner solution) and, on
@@ -516,10 +441,8 @@ void TronIlqr::solve(const ocp::ControlTrajectory& u0,
           break;
         }
         if (outer == options_.max_iterations) break;
-        eta_unit = std::max(options_.eta_min, options_.eta_decrease * eta_unit);
-        eps_unit = std::max(options_.inner_tolerance_min,
-                            options_.inner_tolerance_decrease * eps_unit);
-        eta = sigma * eta_unit;
+        schedule.advance();
+        eta = sigma * schedule.eta();
       }
       if (outer > options_.max_iterations) outer = options_.max_iterations;
     }

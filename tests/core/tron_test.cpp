@@ -23,8 +23,8 @@ using testing_support::LassoInstance;
 TronOptions lasso_options() {
   TronOptions o;  // the paper's schedule: eta_0 = 1, eta_{k+1} = 0.9 eta_k, 100 iterations
   o.max_iterations = 100;
-  o.eta_initial = 1.0;
-  o.eta_decrease = 0.9;
+  o.schedule.eta_initial = 1.0;
+  o.schedule.eta_decrease = 0.9;
   return o;
 }
 
@@ -113,9 +113,9 @@ TEST(Tron, FixedEtaConvergesThroughTheDualUpdates) {
   const LassoInstance lasso = LassoInstance::random(60, 8, 5);
   const StructuredObjective F = lasso.objective_function();
   TronOptions o;
-  o.eta_decrease = 1.0;
-  o.eta_initial = 0.01;
-  o.eta_min = 0.01;
+  o.schedule.eta_decrease = 1.0;
+  o.schedule.eta_initial = 0.01;
+  o.schedule.eta_min = 0.01;
   o.max_iterations = 2000;
   Tron tron(F, o);
   const SolveResult r = tron.solve(Eigen::VectorXd::Zero(lasso.n()));
@@ -221,15 +221,15 @@ TEST(TronOptions, DefaultsValidateAndEachRuleIsEnforced) {
     EXPECT_THROW(Tron(F, o), std::invalid_argument);
   };
   broken([](TronOptions& o) { o.max_iterations = 0; }, "max_iterations");
-  broken([](TronOptions& o) { o.eta_initial = 0.0; }, "eta_initial");
-  broken([](TronOptions& o) { o.eta_initial = INFINITY; }, "eta_initial");
-  broken([](TronOptions& o) { o.eta_decrease = 1.5; }, "eta_decrease");
-  broken([](TronOptions& o) { o.eta_decrease = 0.0; }, "eta_decrease");
-  broken([](TronOptions& o) { o.eta_min = 2.0; }, "eta_min");
-  broken([](TronOptions& o) { o.eta_min = 0.0; }, "eta_min");
-  broken([](TronOptions& o) { o.inner_tolerance_min = -1.0; }, "inner_tolerance_min");
-  broken([](TronOptions& o) { o.inner_tolerance_initial = 1e-20; }, "inner_tolerance_initial");
-  broken([](TronOptions& o) { o.inner_tolerance_decrease = 2.0; }, "inner_tolerance_decrease");
+  broken([](TronOptions& o) { o.schedule.eta_initial = 0.0; }, "eta_initial");
+  broken([](TronOptions& o) { o.schedule.eta_initial = INFINITY; }, "eta_initial");
+  broken([](TronOptions& o) { o.schedule.eta_decrease = 1.5; }, "eta_decrease");
+  broken([](TronOptions& o) { o.schedule.eta_decrease = 0.0; }, "eta_decrease");
+  broken([](TronOptions& o) { o.schedule.eta_min = 2.0; }, "eta_min");
+  broken([](TronOptions& o) { o.schedule.eta_min = 0.0; }, "eta_min");
+  broken([](TronOptions& o) { o.schedule.inner_tolerance_min = -1.0; }, "inner_tolerance_min");
+  broken([](TronOptions& o) { o.schedule.inner_tolerance_initial = 1e-20; }, "inner_tolerance_initial");
+  broken([](TronOptions& o) { o.schedule.inner_tolerance_decrease = 2.0; }, "inner_tolerance_decrease");
   broken([](TronOptions& o) { o.initial_theta = Eigen::Vector2d(0.5, 0.0); }, "initial_theta[1]");
   broken([](TronOptions& o) { o.initial_theta = Eigen::VectorXd::Ones(1); }, "initial_theta");
   broken([](TronOptions& o) { o.stationarity_tolerance = -1.0; }, "stationarity_tolerance");

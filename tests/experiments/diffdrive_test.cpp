@@ -112,7 +112,7 @@ TEST(DiffDrive, TronBarHoldsUnderSmallChangesOfEta) {
   const ocp::Problem problem = task.problem();
   for (double factor : {1.0 - 1e-6, 1.0 + 1e-6, 0.999, 1.001, 0.99, 1.01}) {
     solvers::TronIlqrOptions options = task.tron_options();
-    options.eta_initial *= factor;
+    options.schedule.eta_initial *= factor;
     solvers::TronIlqr tron(problem, options);
     const solvers::TrajectoryResult r = tron.solve(task.initial_controls());
     ASSERT_TRUE(r.usable()) << r.message;

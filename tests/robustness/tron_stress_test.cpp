@@ -44,9 +44,9 @@ TEST_P(TinyEta, FixedEtaReachesSoftThresholdingOptimum) {
     SCOPED_TRACE(w);
     const ocp::Problem problem = scalar_problem(1, 2.0, 1.0, 1.0, 1.0, 1.0, w, 1.0);
     TronIlqrOptions options;
-    options.eta_initial = eta;
-    options.eta_decrease = 1.0;
-    options.eta_min = eta;
+    options.schedule.eta_initial = eta;
+    options.schedule.eta_decrease = 1.0;
+    options.schedule.eta_min = eta;
     TronIlqr solver(problem, options);
     const TrajectoryResult r = solver.solve(Eigen::MatrixXd::Constant(1, 1, 0.3));
     expect_consistent(problem, r);
@@ -61,9 +61,9 @@ TEST_P(TinyEta, ScheduleDownToTheFloorStaysFinite) {
   const double eta = GetParam();
   const ocp::Problem problem = scalar_problem(30, 2.0, 0.99, 0.5, 1.0, 0.1, 0.3, 10.0);
   TronIlqrOptions options;
-  options.eta_initial = 1.0;
-  options.eta_decrease = 0.1;
-  options.eta_min = eta;
+  options.schedule.eta_initial = 1.0;
+  options.schedule.eta_decrease = 0.1;
+  options.schedule.eta_min = eta;
   options.max_iterations = 40;
   TronIlqr solver(problem, options);
   const TrajectoryResult r = solver.solve(Eigen::MatrixXd::Zero(1, 30));

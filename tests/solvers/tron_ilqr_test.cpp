@@ -32,15 +32,15 @@ TEST(TronIlqrOptions, EachBrokenRuleIsNamed) {
   };
   const Case cases[] = {
       {"max_iterations", [](TronIlqrOptions& o) { o.max_iterations = 0; }},
-      {"eta_initial", [](TronIlqrOptions& o) { o.eta_initial = 0.0; }},
-      {"eta_decrease", [](TronIlqrOptions& o) { o.eta_decrease = 1.5; }},
-      {"eta_min", [](TronIlqrOptions& o) { o.eta_min = 2.0 * o.eta_initial; }},
+      {"eta_initial", [](TronIlqrOptions& o) { o.schedule.eta_initial = 0.0; }},
+      {"eta_decrease", [](TronIlqrOptions& o) { o.schedule.eta_decrease = 1.5; }},
+      {"eta_min", [](TronIlqrOptions& o) { o.schedule.eta_min = 2.0 * o.schedule.eta_initial; }},
       {"initial_theta[1]", [](TronIlqrOptions& o) { o.initial_theta = Eigen::Vector2d(0.5, -0.1); }},
       {"initial_theta.size()", [](TronIlqrOptions& o) { o.initial_theta = Eigen::VectorXd::Ones(1); }},
-      {"inner_tolerance_initial", [](TronIlqrOptions& o) { o.inner_tolerance_initial = -1.0; o.inner_tolerance_min = -2.0; }},
-      {"inner_tolerance_decrease", [](TronIlqrOptions& o) { o.inner_tolerance_decrease = 0.0; }},
-      {"inner_tolerance_min", [](TronIlqrOptions& o) { o.inner_tolerance_min = 2.0 * o.inner_tolerance_initial; }},
-      {"inner_tolerance_eta_ratio", [](TronIlqrOptions& o) { o.inner_tolerance_eta_ratio = -1.0; }},
+      {"inner_tolerance_initial", [](TronIlqrOptions& o) { o.schedule.inner_tolerance_initial = -1.0; o.schedule.inner_tolerance_min = -2.0; }},
+      {"inner_tolerance_decrease", [](TronIlqrOptions& o) { o.schedule.inner_tolerance_decrease = 0.0; }},
+      {"inner_tolerance_min", [](TronIlqrOptions& o) { o.schedule.inner_tolerance_min = 2.0 * o.schedule.inner_tolerance_initial; }},
+      {"inner_tolerance_eta_ratio", [](TronIlqrOptions& o) { o.schedule.inner_tolerance_eta_ratio = -1.0; }},
       {"max_inner_iterations", [](TronIlqrOptions& o) { o.max_inner_iterations = 0; }},
       {"stationarity_tolerance", [](TronIlqrOptions& o) { o.stationarity_tolerance = -1.0; }},
       {"gap_tolerance", [](TronIlqrOptions& o) { o.gap_tolerance = std::nan(""); }},
@@ -218,8 +218,8 @@ TEST(TronIlqr, SatellitePaperSettingsStayAboveTheCertifiedOptimum) {
   const TrajectoryResult best = reference.solve(Eigen::MatrixXd::Ones(3, 100));
   ASSERT_LE(best.gap, 1e-6);
   TronIlqrOptions o;
-  o.eta_initial = 0.1;
-  o.eta_decrease = 1.0;
+  o.schedule.eta_initial = 0.1;
+  o.schedule.eta_decrease = 1.0;
   o.initial_theta = Eigen::Vector2d(0.5, 0.5);
   o.max_iterations = 60;
   TronIlqr tron(problem, o);

@@ -68,8 +68,8 @@ ocp::ControlTrajectory straight_ahead(int T) {
 TronIlqrOptions fixed_eta(int max_iterations) {
   TronIlqrOptions options;
   options.max_iterations = max_iterations;
-  options.eta_initial = 0.1;
-  options.eta_decrease = 1.0;
+  options.schedule.eta_initial = 0.1;
+  options.schedule.eta_decrease = 1.0;
   return options;
 }
 

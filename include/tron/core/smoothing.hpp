@@ -61,6 +61,23 @@ void dual_update(const Eigen::Ref<const Eigen::VectorXd>& g,
 /// of two exps and a log. Used in the hot loop of TRON-iLQR's dual update.
 void dual_update2(double g1, double g2, double eta, double* log_theta);
 
+/// One dual step of a term: dual_update(g, eta, log_theta), then the complementarity of the
+/// new duals, sum_j theta_j (max_k g_k - g_j) >= 0 with theta_j = exp(log_theta_j) (the active
+/// pieces add nothing). The one place where TRON's loops update a term's duals. Same checks as
+/// dual_update.
+double dual_step(const Eigen::Ref<const Eigen::VectorXd>& g,
+                 double eta,
+                 Eigen::Ref<Eigen::VectorXd> log_theta);
+
+/// dual_step for a term of two pieces (g_1, g_2) on log_theta[0..1] (dual_update2, then the
+/// complementarity); the same numbers as dual_step, no checks.
+double dual_step2(double g1, double g2, double eta, double* log_theta);
+
+/// Complementarity sum_j theta_j (max_k g_k - g_j) / sum_j theta_j of duals given as
+/// log-weights that need not be normalised (no update). Sizes as smooth_max (not checked).
+double complementarity(const Eigen::Ref<const Eigen::VectorXd>& g,
+                       const Eigen::Ref<const Eigen::VectorXd>& log_theta);
+
 /// Normalised log-weights of a point `theta` of the simplex; every entry must be > 0.
 /// Throws std::invalid_argument for fewer than 2 entries or a non-finite or non-positive one.
 Eigen::VectorXd log_weights(const Eigen::Ref<const Eigen::VectorXd>& theta);

@@ -15,6 +15,7 @@
 
 #include "tron/core/iteration_record.hpp"
 #include "tron/core/newton.hpp"
+#include "tron/core/schedule.hpp"
 #include "tron/core/solve_result.hpp"
 #include "tron/core/structured_objective.hpp"
 
@@ -25,19 +26,11 @@ namespace tron::core {
 struct TronOptions {
   /// Outer iterations K (dual updates). >= 1.
   int max_iterations = 200;
-  /// eta of the first outer iteration, eta^1 (> 0, finite).
-  double eta_initial = 1.0;
-  /// eta^{k+1} = max(eta_min, eta_decrease * eta^k); 1 keeps eta fixed. In (0, 1].
-  double eta_decrease = 0.9;
-  /// Floor of the eta schedule: in (0, eta_initial]. A floor well above 1e-12 / max|g| keeps
-  /// the smoothed Hessian's 1/eta curvature within what a Cholesky factorisation resolves.
-  double eta_min = 1e-9;
-  /// Inner tolerance eps^k = max(inner_tolerance_min, inner_tolerance_initial *
-  /// inner_tolerance_decrease^(k-1)) on |grad_y L_{eta^k}|_inf. initial >= min >= 0,
-  /// decrease in (0, 1].
-  double inner_tolerance_initial = 1e-4;
-  double inner_tolerance_decrease = 0.5;
-  double inner_tolerance_min = 1e-12;
+  /// The eta and inner-tolerance schedule (core/schedule.hpp): eta^1 = 1, times 0.9 per outer
+  /// iteration down to 1e-9 (a floor well above 1e-12 / max|g| keeps the smoothed Hessian's
+  /// 1/eta curvature within what a Cholesky factorisation resolves); the inner tolerance on
+  /// |grad_y L_{eta^k}|_inf from 1e-4, halved per outer iteration down to 1e-12.
+  ScheduleOptions schedule{1.0, 0.9, 1e-9, 1e-4, 0.5, 1e-12, 0.0};
   /// Initial duals: empty = uniform (1/K_i for every term); otherwise one weight vector used for
   /// every term (its size must equal every term's number of pieces; entries finite and > 0,
   /// normalised here). Per-term duals: use Tron::solve(y0, theta0).

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "tron/core/iteration_record.hpp"
+#include "tron/core/schedule.hpp"
 #include "tron/ocp/constraints.hpp"
 #include "tron/ocp/dual_weights.hpp"
 #include "tron/ocp/problem.hpp"
@@ -59,16 +60,12 @@ struct AugmentedLagrangianOptions {
   /// inner problems convex where the constraints are (as ALTRO does).
   bool constraint_hessians = false;
 
-  /// TRON's schedule (method kTron), as TronIlqrOptions: eta_{k+1} = max(eta_min,
-  /// eta_decrease eta_k); initial_theta empty = uniform; inner gradient tolerance
-  /// eps_k = max(inner_tolerance_min, inner_tolerance_initial inner_tolerance_decrease^k).
-  double eta_initial = 1.0;
-  double eta_decrease = 0.5;
-  double eta_min = 1e-6;
+  /// TRON's schedule (method kTron; core/schedule.hpp) in absolute cost units: eta from 1,
+  /// halved per outer iteration down to 1e-6; the inner gradient tolerance (kTron, kIlqr) from
+  /// 1e-3, halved per outer iteration down to 1e-10.
+  core::ScheduleOptions schedule{1.0, 0.5, 1e-6, 1e-3, 0.5, 1e-10, 0.0};
+  /// TRON's initial duals (method kTron): empty = uniform, else as TronIlqrOptions.
   Eigen::VectorXd initial_theta;
-  double inner_tolerance_initial = 1e-3;
-  double inner_tolerance_decrease = 0.5;
-  double inner_tolerance_min = 1e-10;
   /// Inner iLQR iterations per outer iteration (kTron, kIlqr). >= 1.
   int max_inner_iterations = 50;
   /// Options of the inner iLQR (kTron, kIlqr; gradient tolerance, iterations, log and callback

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "tron/core/iteration_record.hpp"
+#include "tron/core/schedule.hpp"
 #include "tron/ocp/dual_weights.hpp"
 #include "tron/ocp/problem.hpp"
 #include "tron/solvers/ilqr.hpp"
@@ -25,20 +26,16 @@ namespace tron::solvers {
 struct TronIlqrOptions {
   /// Outer iterations (dual updates). >= 1.
   int max_iterations = 300;
-  /// eta of the first outer iteration (finite, > 0), in units of the cost scale (below).
-  /// The default starts very smooth: at eta = 100 the first smoothed problem is nearly the
-  /// LQ problem of the duals' average pieces, which one or a few iLQR iterations solve from
-  /// any guess; the dual updates then sort the pieces while eta falls.
-  double eta_initial = 100.0;
-  /// eta_{k+1} = max(eta_min, eta_decrease * eta_k); 1 keeps eta fixed (the paper's satellite,
-  /// needle and robot tasks). In (0, 1]. The default 0.3 reaches the floor in 13 outer
-  /// iterations.
-  double eta_decrease = 0.3;
-  /// Floor of the eta schedule (finite, > 0, <= eta_initial), in units of the cost scale. At
-  /// a fixed eta the dual updates still converge (the entropic proximal-point method), so the
-  /// floor need not be tiny; below 1e-4 the smoothed problems only get stiffer (more damped
-  /// inner steps).
-  double eta_min = 1e-4;
+  /// The eta and inner-tolerance schedule (core/schedule.hpp), eta and the tolerances in units
+  /// of the cost scale (below). The default starts very smooth: at eta = 100 the first smoothed
+  /// problem is nearly the LQ problem of the duals' average pieces, which one or a few iLQR
+  /// iterations solve from any guess; the dual updates then sort the pieces while eta falls by
+  /// 0.3 per outer iteration to its floor 1e-4 (reached in 13 outer iterations; at a fixed eta
+  /// the dual updates still converge, the entropic proximal-point method, so the floor need not
+  /// be tiny). The inner tolerance (inf-norm of the smoothed gradient in u) starts loose (30,
+  /// halved per outer iteration): the early dual updates, at large eta, need no accurate inner
+  /// solution; it is below 1e-3 from outer iteration 16 on.
+  core::ScheduleOptions schedule;
   /// The cost scale sigma: eta (initial and floor), the inner tolerances, the stationarity
   /// tolerance and the floor of the gap's denominator are multiplied by it, so that a problem
   /// whose costs are all multiplied by s is solved the same way. 0 (default) = automatic:
@@ -50,20 +47,6 @@ struct TronIlqrOptions {
   /// Initial duals for every term (theta_1, ..., theta_K, entries > 0, normalised); empty =
   /// uniform 1/K. Every max-term of the problem must then have K pieces.
   Eigen::VectorXd initial_theta;
-  /// Inner tolerance schedule eps_k = max(inner_tolerance_min, inner_tolerance_initial *
-  /// inner_tolerance_decrease^k) on the inf-norm of the smoothed gradient in u, in units of the
-  /// cost scale. Initial and min finite and >= 0 (min <= initial); decrease in (0, 1]. The
-  /// default starts loose (30, halved per outer iteration): the early dual updates, at large
-  /// eta, need no accurate inner solution, and the tolerance is below 1e-3 from outer
-  /// iteration 16 on.
-  double inner_tolerance_initial = 30.0;
-  double inner_tolerance_decrease = 0.5;
-  double inner_tolerance_min = 1e-10;
-  /// At a fixed eta (eta_decrease = 1) the first inner tolerance is at most this times
-  /// eta_initial (finite, >= 0; 0: no cap): a loose inner solve suits a smooth first problem,
-  /// not a stiff one, so a fixed eta = 0.1, say, starts the schedule at 0.3 eta_initial instead
-  /// (never below inner_tolerance_min). A decreasing eta schedule is never capped.
-  double inner_tolerance_eta_ratio = 0.3;
   /// Maximum inner iLQR iterations per outer iteration. >= 1.
   int max_inner_iterations = 50;
   /// Stop (kConverged) when the stationarity measure max(|grad_u (f + sum lambda g)|_inf,
@@ -135,8 +118,8 @@ class TronIlqrWorkspace;
 /// Example:
 /// \code
 ///   tron::solvers::TronIlqrOptions options;
-///   options.eta_initial = 0.1;
-///   options.eta_decrease = 1.0;                      // fixed eta, as the paper's satellite task
+///   options.schedule.eta_initial = 0.1;
+///   options.schedule.eta_decrease = 1.0;             // fixed eta, as the paper's satellite task
 ///   options.initial_theta = Eigen::Vector2d(0.5, 0.5);
 ///   tron::solvers::TronIlqr tron(problem, options);
 ///   tron::solvers::TrajectoryResult r = tron.solve(u0);
