@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026 the tron authors
 // Solver options from Python keyword arguments, by the C++ field names: a table of fields per
-// Options struct with a setter (type-checked: TypeError naming the field) and a getter (for
-// tron.default_options). Value rules are the C++ validate()'s (ValueError).
+// Options struct, generated from option_lists.hpp, each with a setter (type-checked: TypeError
+// naming the field) and a getter (for tron.default_options). Value rules are the C++
+// validate()'s (ValueError). An unknown name raises TypeError naming it and the closest valid one.
 #pragma once
 
 #include <pybind11/pybind11.h>
@@ -10,6 +11,15 @@
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "python_stream.hpp"
+
+namespace tron::solvers {
+struct IlqrOptions;
+struct TronIlqrOptions;
+struct AdmmOptions;
+struct AugmentedLagrangianOptions;
+}  // namespace tron::solvers
 
 namespace tron::python {
 
@@ -32,8 +42,17 @@ double option_double(py::handle value, const std::string& where);
 /// Reads a bool option (a Python bool or numpy bool).
 bool option_bool(py::handle value, const std::string& where);
 
+/// The valid name closest to `key` by edit distance, or "" when none is close (at most
+/// max(2, (|key| + 2) / 3) edits, or `key` a prefix of the name).
+std::string closest_name(const std::string& key, const std::vector<std::string>& names);
+
+/// "<what> got an unexpected keyword argument 'key'; did you mean 'closest'? (options: ...)":
+/// the message of an unknown keyword.
+std::string unknown_keyword_message(const std::string& what, const std::string& key,
+                                    const std::vector<std::string>& names);
+
 /// Applies `options` (a dict or kwargs) to `target` field by field; TypeError for an unknown
-/// name, listing the valid ones. `what` prefixes messages ("solve(solver='tron')").
+/// name (unknown_keyword_message). `what` prefixes messages ("solve(solver='tron')").
 template <typename Options>
 void apply_options(const OptionTable<Options>& table, Options& target, const py::dict& options,
                    const std::string& what) {
@@ -44,10 +63,9 @@ void apply_options(const OptionTable<Options>& table, Options& target, const py:
       if (f.name == key) field = &f;
     }
     if (!field) {
-      std::string valid;
-      for (const auto& f : table) valid += (valid.empty() ? "" : ", ") + f.name;
-      throw py::type_error(what + " got an unexpected keyword argument '" + key +
-                           "' (options: " + valid + ")");
+      std::vector<std::string> names;
+      for (const auto& f : table) names.push_back(f.name);
+      throw py::type_error(unknown_keyword_message(what, key, names));
     }
     field->set(target, item.second, key);
   }
@@ -59,5 +77,26 @@ py::dict options_to_dict(const OptionTable<Options>& table, const Options& optio
   for (const auto& f : table) out[py::str(f.name)] = f.get(options);
   return out;
 }
+
+/// What a solve needs beyond the Options struct (Python objects kept alive for its duration),
+/// written by the `log` and `callback` fields.
+struct SolveExtras {
+  LogSink log;
+  py::object callback = py::none();
+};
+
+/// The keyword tables of the solvers (every field of option_lists.hpp but the Fixed ones).
+/// `extras` receives log and callback (null: they are accepted and ignored, as for
+/// tron.default_options); `solver` names the solve in messages of the nested dicts.
+OptionTable<solvers::IlqrOptions> ilqr_fields(SolveExtras* extras);
+OptionTable<solvers::TronIlqrOptions> tron_fields(SolveExtras* extras);
+OptionTable<solvers::AdmmOptions> admm_fields(SolveExtras* extras);
+/// Problems with constraints: AugmentedLagrangianOptions (the inner method is the `solver`).
+OptionTable<solvers::AugmentedLagrangianOptions> constrained_fields(SolveExtras* extras,
+                                                                   const std::string& solver);
+
+/// {"IlqrOptions": [(name, kind), ...], ...}: option_lists.hpp as Python data, for the test
+/// that compares it with the C++ headers (tron._testing.option_lists).
+py::dict option_lists();
 
 }  // namespace tron::python

@@ -14,6 +14,7 @@
 #include "callbacks.hpp"
 #include "holders.hpp"
 #include "options.hpp"
+#include "pickling.hpp"
 #include "python_stream.hpp"
 #include "tron/core/status.hpp"
 #include "tron/ocp/dual_weights.hpp"
@@ -25,43 +26,6 @@
 #include "tron/solvers/tron_ilqr.hpp"
 
 namespace tron::python {
-
-// ---------------------------------------------------------------------------- option readers
-
-int option_int(py::handle value, const std::string& where) {
-  if (py::isinstance<py::bool_>(value) || !py::isinstance<py::int_>(value)) {
-    // numpy integers are not Python ints but index-able.
-    if (!py::isinstance<py::bool_>(value) && PyIndex_Check(value.ptr())) {
-      return py::int_(py::reinterpret_borrow<py::object>(value));
-    }
-    throw py::type_error(where + ": expected an int, got " +
-                         std::string(py::str(py::type::of(value).attr("__name__"))));
-  }
-  return value.cast<int>();
-}
-
-double option_double(py::handle value, const std::string& where) {
-  const bool number = (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value) ||
-                       PyFloat_Check(value.ptr()) || PyIndex_Check(value.ptr()) ||
-                       py::hasattr(value, "__float__")) &&
-                      !py::isinstance<py::bool_>(value) && !py::isinstance<py::str>(value);
-  if (!number) {
-    throw py::type_error(where + ": expected a float, got " +
-                         std::string(py::str(py::type::of(value).attr("__name__"))));
-  }
-  const double v = py::float_(py::reinterpret_borrow<py::object>(value));
-  if (std::isnan(v)) throw py::value_error(where + ": must not be NaN");
-  return v;
-}
-
-bool option_bool(py::handle value, const std::string& where) {
-  if (py::isinstance<py::bool_>(value)) return value.cast<bool>();
-  if (py::hasattr(value, "dtype") && std::string(py::str(value.attr("dtype"))) == "bool") {
-    return py::bool_(py::reinterpret_borrow<py::object>(value));
-  }
-  throw py::type_error(where + ": expected a bool, got " +
-                       std::string(py::str(py::type::of(value).attr("__name__"))));
-}
 
 namespace {
 
@@ -102,184 +66,6 @@ core::IterationCallback make_callback(py::object user) {
     });
     return keep_going && !CallbackError::pending();
   };
-}
-
-/// What a solve needs beyond the Options struct (Python objects kept alive for its duration).
-struct SolveExtras {
-  LogSink log;
-  py::object callback = py::none();
-};
-
-// ---------------------------------------------------------------------------- option tables
-
-template <typename Options, typename T>
-OptionField<Options> int_field(const char* name, T Options::*member) {
-  return {name, [member](Options& o, py::handle v, const std::string& w) { o.*member = option_int(v, w); },
-          [member](const Options& o) -> py::object { return py::int_(o.*member); }};
-}
-
-template <typename Options>
-OptionField<Options> double_field(const char* name, double Options::*member) {
-  return {name, [member](Options& o, py::handle v, const std::string& w) { o.*member = option_double(v, w); },
-          [member](const Options& o) -> py::object { return py::float_(o.*member); }};
-}
-
-template <typename Options>
-OptionField<Options> bool_field(const char* name, bool Options::*member) {
-  return {name, [member](Options& o, py::handle v, const std::string& w) { o.*member = option_bool(v, w); },
-          [member](const Options& o) -> py::object { return py::bool_(o.*member); }};
-}
-
-/// The fields of IlqrOptions except log and callback (shared with TRON's `inner`).
-OptionTable<solvers::IlqrOptions> ilqr_numeric_fields() {
-  using O = solvers::IlqrOptions;
-  return {int_field("max_iterations", &O::max_iterations),
-          double_field("gradient_tolerance", &O::gradient_tolerance),
-          double_field("relative_decrease_tolerance", &O::relative_decrease_tolerance),
-          double_field("time_limit_s", &O::time_limit_s),
-          double_field("regularization_initial", &O::regularization_initial),
-          double_field("regularization_min", &O::regularization_min),
-          double_field("regularization_max", &O::regularization_max),
-          double_field("regularization_increase", &O::regularization_increase),
-          double_field("regularization_decrease", &O::regularization_decrease),
-          double_field("armijo", &O::armijo),
-          double_field("backtrack", &O::backtrack),
-          int_field("max_line_search_steps", &O::max_line_search_steps),
-          bool_field("interpolate_backtracking", &O::interpolate_backtracking),
-          bool_field("second_order_dynamics", &O::second_order_dynamics)};
-}
-
-/// `log`, `verbosity` and `callback`, common to every solver; they write into `extras`.
-template <typename Options>
-void add_reporting_fields(OptionTable<Options>& table, SolveExtras* extras) {
-  table.push_back(int_field("verbosity", &Options::verbosity));
-  table.push_back({"log",
-                   [extras](Options&, py::handle v, const std::string& w) {
-                     if (extras) extras->log.set(v, w);
-                   },
-                   [](const Options&) -> py::object { return py::none(); }});
-  table.push_back({"callback",
-                   [extras](Options&, py::handle v, const std::string& w) {
-                     if (!v.is_none() && !PyCallable_Check(v.ptr())) {
-                       throw py::type_error(w + ": expected a callable or None");
-                     }
-                     if (extras) extras->callback = py::reinterpret_borrow<py::object>(v);
-                   },
-                   [](const Options&) -> py::object { return py::none(); }});
-}
-
-OptionTable<solvers::IlqrOptions> ilqr_fields(SolveExtras* extras) {
-  auto table = ilqr_numeric_fields();
-  add_reporting_fields(table, extras);
-  return table;
-}
-
-/// `inner`: the IlqrOptions of the inner solver of TRON or ADMM, as a dict of its fields.
-template <typename Options>
-OptionField<Options> inner_field(const std::string& solver) {
-  return {"inner",
-          [solver](Options& o, py::handle v, const std::string& w) {
-            if (!py::isinstance<py::dict>(v)) throw py::type_error(w + ": expected a dict of IlqrOptions fields");
-            apply_options(ilqr_numeric_fields(), o.inner, py::reinterpret_borrow<py::dict>(v),
-                          "solve(solver='" + solver + "') option 'inner'");
-          },
-          [](const Options& o) -> py::object { return options_to_dict(ilqr_numeric_fields(), o.inner); }};
-}
-
-/// TRON's schedule: eta, initial_theta, the inner tolerance and iterations (the same fields in
-/// TronIlqrOptions and AugmentedLagrangianOptions), appended to `table`.
-template <typename O>
-void add_schedule_fields(OptionTable<O>& table) {
-  OptionTable<O> schedule = {
-      double_field("eta_initial", &O::eta_initial),
-      double_field("eta_decrease", &O::eta_decrease),
-      double_field("eta_min", &O::eta_min),
-      {"initial_theta",
-       [](O& o, py::handle v, const std::string& w) {
-         o.initial_theta = v.is_none() ? Eigen::VectorXd() : to_vector(v, w, kAnySize);
-       },
-       [](const O& o) -> py::object {
-         if (o.initial_theta.size() == 0) return py::none();
-         return vector_to_numpy(o.initial_theta);
-       }},
-      double_field("inner_tolerance_initial", &O::inner_tolerance_initial),
-      double_field("inner_tolerance_decrease", &O::inner_tolerance_decrease),
-      double_field("inner_tolerance_min", &O::inner_tolerance_min),
-      int_field("max_inner_iterations", &O::max_inner_iterations),
-  };
-  table.insert(table.end(), schedule.begin(), schedule.end());
-}
-
-OptionTable<solvers::TronIlqrOptions> tron_fields(SolveExtras* extras) {
-  using O = solvers::TronIlqrOptions;
-  OptionTable<O> table = {int_field("max_iterations", &O::max_iterations)};
-  add_schedule_fields(table);
-  table.insert(table.end(), {
-      double_field("stationarity_tolerance", &O::stationarity_tolerance),
-      double_field("gap_tolerance", &O::gap_tolerance),
-      double_field("inner_tolerance_eta_ratio", &O::inner_tolerance_eta_ratio),
-      bool_field("certify", &O::certify),
-      double_field("time_limit_s", &O::time_limit_s),
-      inner_field<O>("tron"),
-  });
-  add_reporting_fields(table, extras);
-  return table;
-}
-
-/// The fields of AdmmOptions except log and callback (shared with the augmented Lagrangian's
-/// `admm`).
-OptionTable<solvers::AdmmOptions> admm_numeric_fields() {
-  using O = solvers::AdmmOptions;
-  return {
-      int_field("max_iterations", &O::max_iterations),
-      double_field("rho", &O::rho),
-      int_field("max_inner_iterations", &O::max_inner_iterations),
-      double_field("inner_tolerance", &O::inner_tolerance),
-      double_field("primal_tolerance", &O::primal_tolerance),
-      double_field("dual_tolerance", &O::dual_tolerance),
-      bool_field("adaptive_rho", &O::adaptive_rho),
-      double_field("rho_balance", &O::rho_balance),
-      double_field("rho_factor", &O::rho_factor),
-      double_field("time_limit_s", &O::time_limit_s),
-      inner_field<O>("admm"),
-  };
-}
-
-OptionTable<solvers::AdmmOptions> admm_fields(SolveExtras* extras) {
-  auto table = admm_numeric_fields();
-  add_reporting_fields(table, extras);
-  return table;
-}
-
-/// Problems with constraints: AugmentedLagrangianOptions (the inner method is the `solver`).
-OptionTable<solvers::AugmentedLagrangianOptions> constrained_fields(SolveExtras* extras,
-                                                                   const std::string& solver) {
-  using O = solvers::AugmentedLagrangianOptions;
-  OptionTable<O> table = {
-      int_field("max_iterations", &O::max_iterations),
-      double_field("constraint_tolerance", &O::constraint_tolerance),
-      double_field("stationarity_tolerance", &O::stationarity_tolerance),
-      double_field("penalty_initial", &O::penalty_initial),
-      double_field("penalty_increase", &O::penalty_increase),
-      double_field("penalty_max", &O::penalty_max),
-      double_field("violation_decrease", &O::violation_decrease),
-      int_field("infeasible_patience", &O::infeasible_patience),
-      bool_field("constraint_hessians", &O::constraint_hessians),
-  };
-  add_schedule_fields(table);
-  table.insert(table.end(), {
-      double_field("time_limit_s", &O::time_limit_s),
-      inner_field<O>(solver),
-      {"admm",
-       [solver](O& o, py::handle v, const std::string& w) {
-         if (!py::isinstance<py::dict>(v)) throw py::type_error(w + ": expected a dict of AdmmOptions fields");
-         apply_options(admm_numeric_fields(), o.admm, py::reinterpret_borrow<py::dict>(v),
-                       "solve(solver='" + solver + "') option 'admm'");
-       },
-       [](const O& o) -> py::object { return options_to_dict(admm_numeric_fields(), o.admm); }},
-  });
-  add_reporting_fields(table, extras);
-  return table;
 }
 
 const std::vector<std::string>& solver_names() {
@@ -501,7 +287,9 @@ terms) and max-term i, as returned in Result.duals; pass back as solve(..., dual
                steps.append(terms);
              }
              return steps;
-           }, "[[theta (K,) for each term] for t in 0..T].");
+           }, "[[theta (K,) for each term] for t in 0..T].")
+      .def(py::pickle([](const ocp::DualWeights& d) { return dual_weights_state(d); },
+                      [](const py::dict& state) { return dual_weights_from_state(state); }));
 
   py::class_<PyResult, std::shared_ptr<PyResult>>(m, "Result", R"doc(
 The result of tron.solve: trajectory x (T+1, n), controls u (T, m), the true non-smooth objective,
@@ -550,7 +338,18 @@ status (a word such as 'converged'), message, counts, times, history and TRON's 
       .def("full_report", [](const PyResult& r) { return r.result.full_report(); },
            "Several lines: problem size, objective initial/final, lower bound and gap, counts, "
            "time breakdown, termination and message.")
-      .def("__repr__", [](const PyResult& r) { return "<tron.Result " + r.result.brief_report() + ">"; });
+      .def("__repr__", [](const PyResult& r) { return "<tron.Result " + r.result.brief_report() + ">"; })
+      .def(py::pickle(
+          [](const PyResult& r) {
+            py::dict state = result_state(r.result);
+            state["multipliers"] = r.multipliers;
+            return state;
+          },
+          [](const py::dict& state) {
+            auto out = make_result(result_from_state(state));
+            out->multipliers = state["multipliers"];
+            return out;
+          }));
 
   m.def("solve", &solve, py::arg("problem"), py::arg("solver") = "tron", py::arg("u0") = py::none(),
         py::arg("duals") = py::none(), R"doc(
