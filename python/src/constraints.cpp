@@ -7,6 +7,7 @@
 
 #include "arrays.hpp"
 #include "holders.hpp"
+#include "pickling.hpp"
 
 namespace tron::python {
 
@@ -58,7 +59,9 @@ with Problem.add_stage_constraint / add_terminal_constraint.)doc")
              c.constraint->values(t, xv, uv, out);
              return vector_to_numpy(out);
            }, py::arg("t"), py::arg("x"), py::arg("u"),
-           "The rows c(t, x, u) (u of shape (0,) at the terminal step).");
+           "The rows c(t, x, u) (u of shape (0,) at the terminal step).")
+      .def(py::pickle([](const ConstraintHolder& c) { return constraint_state(c); },
+                      [](const py::dict& state) { return constraint_from_state(state); }));
 
   m.def("LinearConstraint", [](py::handle cx, py::handle cu, py::handle d, bool equality) {
           return hold(std::make_unique<ocp::LinearConstraint>(
@@ -68,6 +71,33 @@ with Problem.add_stage_constraint / add_terminal_constraint.)doc")
 Rows cx x + cu u <= d (or = d with equality=True): cx (p, <= n) and cu (p, <= m) (missing
 columns are zero; None: no dependence), d (p,). Wrong shapes or non-finite entries raise
 ValueError naming the argument.)doc");
+  m.def("exact_penalty", [](const ConstraintHolder& c, int row, double weight, int first_step) {
+          auto holder = std::make_shared<MaxTermHolder>();
+          try {
+            holder->term = ocp::exact_penalty(*c.constraint, row, weight, first_step);
+          } catch (const std::invalid_argument& e) {
+            throw py::value_error(e.what());
+          }
+          return holder;
+        }, py::arg("constraint"), py::arg("row"), py::arg("weight"), py::arg("first_step") = 0, R"doc(
+The exact penalty of one row of a constraint as a max-term: weight * max(0, c_row) for an
+inequality, weight * |h_row| for an equality, zero before first_step (the C++
+ocp::exact_penalty). With a weight above the row's multiplier the minimisers satisfy the
+constraint exactly; TRON smooths the term like any other. ValueError for a bad row or weight.)doc");
+  m.def("exact_penalties", [](const ConstraintHolder& c, double weight, int first_step) {
+          std::vector<std::shared_ptr<MaxTermHolder>> terms;
+          for (int row = 0; row < c.constraint->dim(); ++row) {
+            auto holder = std::make_shared<MaxTermHolder>();
+            try {
+              holder->term = ocp::exact_penalty(*c.constraint, row, weight, first_step);
+            } catch (const std::invalid_argument& e) {
+              throw py::value_error(e.what());
+            }
+            terms.push_back(std::move(holder));
+          }
+          return terms;
+        }, py::arg("constraint"), py::arg("weight"), py::arg("first_step") = 0,
+        "exact_penalty of every row of the constraint, a list of max-terms.");
   m.def("state_bounds", [](py::handle x_min, py::handle x_max) {
           return hold(ocp::state_bounds(to_vector(x_min, "x_min", kAnySize, false),
                                         to_vector(x_max, "x_max", kAnySize, false)));
