@@ -12,11 +12,13 @@ set_target_properties(tron_python PROPERTIES
   OUTPUT_NAME _tron
   LIBRARY_OUTPUT_DIRECTORY ${TRON_PYTHON_PACKAGE_DIR})
 target_include_directories(tron_python PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(tron_python PRIVATE tron tron_io tron_experiments)
+target_link_libraries(tron_python PRIVATE tron tron_io tron_experiments ${CMAKE_DL_LIBS})
 target_compile_options(tron_python PRIVATE ${TRON_WARNINGS})
 
-# The pure-Python part of the package, copied on every build when it changed.
-file(GLOB TRON_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tron/*.py)
+# The pure-Python part of the package (and the C++ text tron.symbolic pastes into generated
+# models), copied on every build when it changed.
+file(GLOB TRON_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tron/*.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/tron/*.inc)
 set(copied)
 foreach(file ${TRON_PYTHON_FILES})
   get_filename_component(name ${file} NAME)

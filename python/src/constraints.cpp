@@ -60,6 +60,32 @@ with Problem.add_stage_constraint / add_terminal_constraint.)doc")
              return vector_to_numpy(out);
            }, py::arg("t"), py::arg("x"), py::arg("u"),
            "The rows c(t, x, u) (u of shape (0,) at the terminal step).")
+      .def("jacobians", [](const ConstraintHolder& c, int t, py::handle x, py::handle u) {
+             const Eigen::VectorXd xv = to_vector(x, "x", kAnySize);
+             const Eigen::VectorXd uv = to_vector(u, "u", kAnySize);
+             const std::string reason = c.constraint->validate(static_cast<int>(xv.size()),
+                                                               static_cast<int>(uv.size()));
+             if (!reason.empty()) throw py::value_error(reason);
+             const int p = c.constraint->dim();
+             Eigen::VectorXd out(p);
+             Eigen::MatrixXd cx(p, xv.size()), cu(p, uv.size());
+             c.constraint->jacobians(t, xv, uv, out, cx, cu);
+             return py::make_tuple(vector_to_numpy(out), matrix_to_numpy(cx), matrix_to_numpy(cu));
+           }, py::arg("t"), py::arg("x"), py::arg("u"), "(c (p,), cx (p, n), cu (p, m)) as the solvers see them.")
+      .def("weighted_hessians", [](const ConstraintHolder& c, int t, py::handle x, py::handle u, py::handle w) {
+             const Eigen::VectorXd xv = to_vector(x, "x", kAnySize);
+             const Eigen::VectorXd uv = to_vector(u, "u", kAnySize);
+             const Eigen::VectorXd wv = to_vector(w, "w", c.constraint->dim());
+             const std::string reason = c.constraint->validate(static_cast<int>(xv.size()),
+                                                               static_cast<int>(uv.size()));
+             if (!reason.empty()) throw py::value_error(reason);
+             const Eigen::Index n = xv.size(), nu = uv.size();
+             Eigen::MatrixXd lxx = Eigen::MatrixXd::Zero(n, n), lux = Eigen::MatrixXd::Zero(nu, n),
+                             luu = Eigen::MatrixXd::Zero(nu, nu);
+             c.constraint->add_weighted_hessians(t, xv, uv, wv, lxx, lux, luu);
+             return py::make_tuple(matrix_to_numpy(lxx), matrix_to_numpy(lux), matrix_to_numpy(luu));
+           }, py::arg("t"), py::arg("x"), py::arg("u"), py::arg("w"),
+           "(lxx, lux, luu) = sum_r w_r hess c_r as the solvers see them.")
       .def(py::pickle([](const ConstraintHolder& c) { return constraint_state(c); },
                       [](const py::dict& state) { return constraint_from_state(state); }));
 

@@ -186,7 +186,23 @@ calls of step per linearisation: slower and less exact than the C++ models' auto
              CallbackError::rethrow_if_pending();
              return py::make_tuple(vector_to_numpy(next), matrix_to_numpy(fx), matrix_to_numpy(fu));
            }, py::arg("t"), py::arg("x"), py::arg("u"),
-           "(x_next (n,), fx (n, n), fu (n, m)): the step and its Jacobians (as the solvers see them).");
+           "(x_next (n,), fx (n, n), fu (n, m)): the step and its Jacobians (as the solvers see them).")
+      .def_property_readonly("has_second_order", [](const DynamicsHolder& d) { return d.model->has_second_order(); },
+                             "True when the dynamics give second derivatives (DDP: second_order_dynamics).")
+      .def("second_order", [](const DynamicsHolder& d, int t, py::handle x, py::handle u, py::handle w) {
+             const int n = d.model->state_dim(), mu = d.model->control_dim();
+             if (!d.model->has_second_order()) {
+               throw py::value_error("second_order: these dynamics give no second derivatives");
+             }
+             const Eigen::VectorXd xv = to_vector(x, "x", n), uv = to_vector(u, "u", mu), wv = to_vector(w, "w", n);
+             Eigen::MatrixXd qxx = Eigen::MatrixXd::Zero(n, n), qux = Eigen::MatrixXd::Zero(mu, n),
+                             quu = Eigen::MatrixXd::Zero(mu, mu);
+             CallbackError::Scope scope;
+             d.model->add_second_order(t, xv, uv, wv, qxx, qux, quu);
+             CallbackError::rethrow_if_pending();
+             return py::make_tuple(matrix_to_numpy(qxx), matrix_to_numpy(qux), matrix_to_numpy(quu));
+           }, py::arg("t"), py::arg("x"), py::arg("u"), py::arg("w"),
+           "(qxx (n, n), qux (m, n), quu (m, m)) = sum_i w_i d2 x_next,i / d(x, u)^2, as DDP adds it.");
 
   py::class_<SmoothCostHolder, std::shared_ptr<SmoothCostHolder>>(m, "SmoothCost", R"doc(
 A smooth cost f(t, x, u) -> float written in Python (for a terminal cost u has shape (0,)).

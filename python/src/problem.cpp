@@ -61,6 +61,28 @@ void set_bounds(ProblemHolder& p, py::handle u_min, py::handle u_max) {
   p.set_control_bounds(box.first, box.second);
 }
 
+// A copy of the problem with new dynamics and costs (the horizon, x0 and control bounds kept):
+// how tron.symbolic sets new parameter values. The holder's constraints are left as they are.
+void replace_model(ProblemHolder& p, const DynamicsHolder& dynamics, std::shared_ptr<CostHolder> stage,
+                   std::shared_ptr<CostHolder> terminal) {
+  const ocp::Problem& old = *p.problem;
+  if (dynamics.model->state_dim() != old.state_dim() || dynamics.model->control_dim() != old.control_dim()) {
+    throw py::value_error("dynamics: sizes differ from the problem's");
+  }
+  auto copy = std::make_shared<ocp::Problem>(old.horizon(), old.x0(), dynamics.model->clone(),
+                                             stage ? stage->cost : ocp::Cost(),
+                                             terminal ? terminal->cost : ocp::Cost());
+  if (old.has_control_bounds()) copy->set_control_bounds(old.control_min(), old.control_max());
+  p.problem = std::move(copy);
+  p.python = dynamics.python || (stage && stage->python) || (terminal && terminal->python);
+}
+
+void set_x0(ProblemHolder& p, py::handle x0) {
+  auto copy = std::make_shared<ocp::Problem>(*p.problem);
+  copy->set_x0(to_vector(x0, "x0", copy->state_dim()));
+  p.problem = std::move(copy);
+}
+
 py::object control_bounds(const ProblemHolder& p) {
   if (!p.problem->has_control_bounds()) return py::none();
   return py::make_tuple(vector_to_numpy(p.problem->control_min()),
@@ -103,7 +125,8 @@ Problem(horizon, x0, dynamics, stage_cost, terminal_cost=None, u0=None, name="")
       .def_property_readonly("horizon", [](const ProblemHolder& p) { return p.problem->horizon(); })
       .def_property_readonly("state_dim", [](const ProblemHolder& p) { return p.problem->state_dim(); })
       .def_property_readonly("control_dim", [](const ProblemHolder& p) { return p.problem->control_dim(); })
-      .def_property_readonly("x0", [](const ProblemHolder& p) { return vector_to_numpy(p.problem->x0()); })
+      .def_property("x0", [](const ProblemHolder& p) { return vector_to_numpy(p.problem->x0()); }, &set_x0,
+                    "The initial state (n,); setting it copies the problem (a running solve keeps its own).")
       .def_property("u0", [](const ProblemHolder& p) { return trajectory_to_numpy(p.u0); }, &set_u0,
                     "Default initial controls (T, m) used by tron.solve when none are given.")
       .def_property_readonly("name", [](const ProblemHolder& p) { return p.name; })
@@ -140,6 +163,9 @@ does not fit the problem's sizes or a first_step outside [0, T) raises ValueErro
            }, py::arg("constraint"), "Adds a tron.Constraint on x_T (it must not depend on u).")
       .def("clear_constraints", [](ProblemHolder& p) { p.clear_constraints(); },
            "Removes the side constraints added with add_stage_constraint / add_terminal_constraint.")
+      .def("_replace_model", &replace_model, py::arg("dynamics"), py::arg("stage_cost"),
+           py::arg("terminal_cost"),
+           "Replaces dynamics and costs by new ones of the same sizes (tron.symbolic's set_parameters).")
       .def("is_convex_linear", [](const ProblemHolder& p) { return p.problem->is_convex_linear(); })
       .def("rollout", [](const ProblemHolder& p, py::handle u) {
              const Eigen::MatrixXd uc = trajectory_from_numpy(u, "u", p.problem->horizon(), p.problem->control_dim());

@@ -5,6 +5,7 @@
 //   px' = px + dt v cos(h),  py' = py + dt v sin(h),  h' = h + dt w,
 // with Jacobians by ocp's automatic differentiation; stage cost u'Ru + sum_i l1_i |u_i|,
 // terminal cost (x - goal)'Q(x - goal). gil_counts(): the GIL probe of callbacks.hpp.
+// option_lists(): the solver options' field list. The cart-pole: testing_cartpole.cpp.
 #include <pybind11/stl.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "arrays.hpp"
 #include "callbacks.hpp"
 #include "holders.hpp"
+#include "options.hpp"
 #include "tron/ocp/autodiff.hpp"
 #include "tron/ocp/max_terms.hpp"
 #include "tron/ocp/quadratic_cost.hpp"
@@ -35,6 +37,8 @@ struct UnicycleStep {
 };
 
 }  // namespace
+
+void bind_testing_cartpole(py::module_& t);
 
 void bind_testing(py::module_& m) {
   auto t = m.def_submodule("_testing", "Problems built in C++ for the test suite.");
@@ -63,6 +67,9 @@ void bind_testing(py::module_& m) {
        }, py::arg("reset") = true,
        "(held, released): how many solver iteration callbacks ran with and without the GIL "
        "since the last reset; resets the counts unless reset=False.");
+  t.def("option_lists", &option_lists,
+        "python/src/option_lists.hpp: {struct: [(field, kind, C++ type), ...]} in declaration order.");
+  bind_testing_cartpole(t);
 }
 
 }  // namespace tron::python

@@ -47,4 +47,12 @@ if hasattr(_tron, "run"):
 
 from . import experiments  # noqa: F401,E402
 
+
+def __getattr__(name):
+    # tron.symbolic imports SymPy (slow to import): loaded on first use.
+    if name == "symbolic":
+        import importlib
+        return importlib.import_module(".symbolic", __name__)
+    raise AttributeError(f"module 'tron' has no attribute '{name}'")
+
 __all__ = [name for name in dir() if not name.startswith("_")]
