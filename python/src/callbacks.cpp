@@ -97,6 +97,38 @@ Vec stack(const ConstRef& x, const ConstRef& u) {
   return z;
 }
 
+// Floating-point errors of NumPy (overflow, invalid, divide) ignored for the lifetime of the
+// object, the previous settings restored after: a trial point of the line search may overflow
+// in a user's model, which then returns inf or NaN and the solver rejects the trial; warning
+// about it would flood stderr once per call. (NumPy keeps these settings per thread.)
+class QuietNumpy {
+ public:
+  QuietNumpy() : seterr_(numpy_seterr()) { previous_ = seterr_(py::arg("all") = "ignore"); }
+  ~QuietNumpy() {
+    try {
+      seterr_(**previous_);
+    } catch (...) {  // restoring cannot fail in practice; never throw from a destructor
+    }
+  }
+  QuietNumpy(const QuietNumpy&) = delete;
+  QuietNumpy& operator=(const QuietNumpy&) = delete;
+
+ private:
+  static py::object numpy_seterr() { return py::module_::import("numpy").attr("seterr"); }
+  py::object seterr_;
+  py::object previous_;
+};
+
+// guarded_call for a model callback (the GIL is held inside): NumPy's floating-point warnings
+// are silenced during it (QuietNumpy).
+template <typename Body>
+bool model_call(Body&& body) {
+  return guarded_call([&] {
+    QuietNumpy quiet;
+    body();
+  });
+}
+
 // Copies a py::object member under the GIL (copy constructors of the adaptors).
 py::object copy_under_gil(const py::object& o) { return o; }
 
@@ -191,13 +223,13 @@ void PyDynamics::call_step(int t, const ConstRef& x, const ConstRef& u,
 
 void PyDynamics::step(int t, const ConstRef& x, const ConstRef& u,
                       Eigen::Ref<Eigen::VectorXd> x_next) const {
-  if (!guarded_call([&] { call_step(t, x, u, x_next); })) x_next.setConstant(kNaN);
+  if (!model_call([&] { call_step(t, x, u, x_next); })) x_next.setConstant(kNaN);
 }
 
 void PyDynamics::linearize(int t, const ConstRef& x, const ConstRef& u,
                            Eigen::Ref<Eigen::VectorXd> x_next, Eigen::Ref<Eigen::MatrixXd> fx,
                            Eigen::Ref<Eigen::MatrixXd> fu) const {
-  const bool ok = guarded_call([&] {
+  const bool ok = model_call([&] {
     call_step(t, x, u, x_next);
     if (!jacobian_.is_none()) {
       const py::object r = jacobian_(t, np(x), np(u));
@@ -246,7 +278,7 @@ std::unique_ptr<ocp::SmoothCost> PySmoothCost::clone() const {
 
 double PySmoothCost::value(int t, const ConstRef& x, const ConstRef& u) const {
   double f = kNaN;
-  guarded_call([&] { f = py::float_(value_(t, np(x), np(u))); });
+  model_call([&] { f = py::float_(value_(t, np(x), np(u))); });
   return f;
 }
 
@@ -258,7 +290,7 @@ double PySmoothCost::add_derivatives(int t, const ConstRef& x, const ConstRef& u
   const Eigen::Index n = x.size();
   const Eigen::Index m = u.size();
   double f0 = kNaN;
-  const bool ok = guarded_call([&] {
+  const bool ok = model_call([&] {
     auto f = [&](const Vec& z) -> double {
       return py::float_(value_(t, np(z.head(n)), np(z.tail(m))));
     };
@@ -350,7 +382,7 @@ void PyMaxTerm::call_values(int t, const ConstRef& x, const ConstRef& u,
 
 void PyMaxTerm::values(int t, const ConstRef& x, const ConstRef& u,
                        Eigen::Ref<Eigen::VectorXd> g) const {
-  if (!guarded_call([&] { call_values(t, x, u, g); })) g.setConstant(kNaN);
+  if (!model_call([&] { call_values(t, x, u, g); })) g.setConstant(kNaN);
 }
 
 void PyMaxTerm::call_jacobians(int t, const ConstRef& x, const ConstRef& u,
@@ -380,7 +412,7 @@ void PyMaxTerm::call_jacobians(int t, const ConstRef& x, const ConstRef& u,
 void PyMaxTerm::jacobians(int t, const ConstRef& x, const ConstRef& u,
                           Eigen::Ref<Eigen::VectorXd> g, Eigen::Ref<Eigen::MatrixXd> gx,
                           Eigen::Ref<Eigen::MatrixXd> gu) const {
-  if (!guarded_call([&] { call_jacobians(t, x, u, g, gx, gu); })) {
+  if (!model_call([&] { call_jacobians(t, x, u, g, gx, gu); })) {
     g.setConstant(kNaN);
     gx.setConstant(kNaN);
     gu.setConstant(kNaN);
@@ -434,7 +466,7 @@ void PyMaxTerm::add_weighted_hessians(int t, const ConstRef& x, const ConstRef& 
   if (affine_) return;
   const Eigen::Index n = x.size();
   const Eigen::Index m = u.size();
-  const bool ok = guarded_call([&] {
+  const bool ok = model_call([&] {
     Mat hess;
     if (!hessians_.is_none()) {
       const py::object r = hessians_(t, np(x), np(u), np(w));
