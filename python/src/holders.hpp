@@ -86,6 +86,7 @@ void bind_testing(py::module_& m);
 void bind_run(py::module_& m);
 void bind_constraints(py::module_& m);
 void bind_compiled(py::module_& m);
+void bind_options(py::module_& m);
 
 /// Options structs as dicts of their Python-settable fields (log and callback left out): what
 /// problem.solver_options holds for the experiments.

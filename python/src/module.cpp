@@ -8,6 +8,7 @@ PYBIND11_MODULE(_tron, m) {
   tron::python::bind_models(m);
   tron::python::bind_constraints(m);
   tron::python::bind_compiled(m);
+  tron::python::bind_options(m);
   tron::python::bind_problem(m);
   tron::python::bind_solve(m);
   tron::python::bind_linear(m);

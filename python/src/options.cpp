@@ -88,13 +88,13 @@ std::string closest_name(const std::string& key, const std::vector<std::string>&
 }
 
 std::string unknown_keyword_message(const std::string& what, const std::string& key,
-                                    const std::vector<std::string>& names) {
+                                    const std::vector<std::string>& names, const std::string& noun) {
   std::string message = what + " got an unexpected keyword argument '" + key + "'";
   const std::string closest = closest_name(key, names);
   if (!closest.empty()) message += "; did you mean '" + closest + "'?";
   std::string valid;
   for (const auto& name : names) valid += (valid.empty() ? "" : ", ") + name;
-  return message + " (options: " + valid + ")";
+  return message + " (" + noun + ": " + valid + ")";
 }
 
 // ---------------------------------------------------------------------------- field makers
@@ -255,6 +255,12 @@ OptionTable<solvers::AdmmOptions> admm_fields(SolveExtras* extras) {
 OptionTable<solvers::AugmentedLagrangianOptions> constrained_fields(SolveExtras* extras,
                                                                    const std::string& solver) {
   return augmented_lagrangian_table({extras, solver, false});
+}
+
+void bind_options(py::module_& m) {
+  m.def("_unknown_keyword_message", &unknown_keyword_message, py::arg("what"), py::arg("key"), py::arg("names"),
+        py::arg("noun") = "options",
+        "The TypeError message of an unknown keyword, naming the closest valid name (tron._keywords).");
 }
 
 py::dict option_lists() {

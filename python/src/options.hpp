@@ -46,10 +46,11 @@ bool option_bool(py::handle value, const std::string& where);
 /// max(2, (|key| + 2) / 3) edits, or `key` a prefix of the name).
 std::string closest_name(const std::string& key, const std::vector<std::string>& names);
 
-/// "<what> got an unexpected keyword argument 'key'; did you mean 'closest'? (options: ...)":
+/// "<what> got an unexpected keyword argument 'key'; did you mean 'closest'? (<noun>: ...)":
 /// the message of an unknown keyword.
 std::string unknown_keyword_message(const std::string& what, const std::string& key,
-                                    const std::vector<std::string>& names);
+                                    const std::vector<std::string>& names,
+                                    const std::string& noun = "options");
 
 /// Applies `options` (a dict or kwargs) to `target` field by field; TypeError for an unknown
 /// name (unknown_keyword_message). `what` prefixes messages ("solve(solver='tron')").
@@ -94,6 +95,9 @@ OptionTable<solvers::AdmmOptions> admm_fields(SolveExtras* extras);
 /// Problems with constraints: AugmentedLagrangianOptions (the inner method is the `solver`).
 OptionTable<solvers::AugmentedLagrangianOptions> constrained_fields(SolveExtras* extras,
                                                                    const std::string& solver);
+
+/// tron._tron._unknown_keyword_message (the constructors' keyword check, python/tron/_keywords.py).
+void bind_options(py::module_& m);
 
 /// {"IlqrOptions": [(name, kind), ...], ...}: option_lists.hpp as Python data, for the test
 /// that compares it with the C++ headers (tron._testing.option_lists).

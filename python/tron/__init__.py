@@ -32,6 +32,8 @@ from ._tron import (  # noqa: F401
     abs_state,
     control_bounds,
     default_options,
+    exact_penalties,
+    exact_penalty,
     hinge,
     l1_controls,
     l1_states,
@@ -46,6 +48,13 @@ if hasattr(_tron, "run"):
     from ._tron import run  # noqa: F401
 
 from . import experiments  # noqa: F401,E402
+from ._keywords import check_keywords as _check_keywords  # noqa: E402
+
+_check_keywords(globals(), ["Problem", "Dynamics", "SmoothCost", "MaxTerm", "Cost"] +
+                (["LinearProblem"] if "LinearProblem" in globals() else []),
+                ["LinearDynamics", "QuadraticCost", "AffineMaxTerm", "abs_control", "abs_state",
+                 "l1_controls", "l1_states", "hinge", "LinearConstraint", "state_bounds",
+                 "control_bounds", "exact_penalty", "exact_penalties"])
 
 
 def __getattr__(name):
