@@ -64,17 +64,20 @@ def _body(outputs, names, what, prefix="tcse"):
     targets = [target for target, _ in outputs]
     exprs = [sp.sympify(e) for _, e in outputs]
     replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols(prefix), order="none")
-    lines = []
-    try:
-        for symbol, sub in replacements:
-            lines.append(f"  const double {symbol} = {printer.doprint(sub)};")
-        for target, expr in zip(targets, reduced):
-            lines.append(f"  {target} = {printer.doprint(expr)};")
-    except (ValueError, TypeError, NotImplementedError) as error:
-        raise ValueError(f"{what}: cannot generate C++: {error}") from None
-    if printer._not_supported:
-        functions = ", ".join(sorted(str(f) for f in printer._not_supported))
-        raise ValueError(f"{what}: no C++ for {functions}")
+    def code(expr):
+        try:
+            text = printer.doprint(expr)
+        except (ValueError, TypeError, NotImplementedError) as error:
+            raise ValueError(f"{what}: cannot generate C++: {error}") from None
+        if "Not supported in C++" in text:  # SymPy's marker for what it cannot print
+            unsupported = text.split("*/")[1].strip().strip("/* ")
+            functions = ", ".join(sorted({str(f.func) for f in sp.sympify(expr).atoms(sp.Function)
+                                          if str(f.func) in unsupported}))
+            raise ValueError(f"{what}: no C++ for {functions or text.splitlines()[1]} (in "
+                             "the expression or its derivatives)")
+        return text
+    lines = [f"  const double {symbol} = {code(sub)};" for symbol, sub in replacements]
+    lines += [f"  {target} = {code(expr)};" for target, expr in zip(targets, reduced)]
     return lines
 
 
