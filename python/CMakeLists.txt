@@ -37,7 +37,16 @@ if(TRON_BUILD_TESTS)
   add_test(NAME python.pytest
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  # tron.symbolic's libraries compiled by the tests and the docs' examples are cached in the
+  # build tree (a second run loads them; the cache tests use their own directories).
   set_tests_properties(python.pytest PROPERTIES
     LABELS python
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TRON_CLI=$<TARGET_FILE:tron_cli>;TRON_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;TRON_CLI=$<TARGET_FILE:tron_cli>;TRON_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;TRON_CACHE_DIR=${PROJECT_BINARY_DIR}/symbolic-cache")
+  # `pip install .` into a fresh virtual environment, then `import tron` from elsewhere
+  # (python/tests/check_install.py); the extension is taken from this build tree.
+  add_test(NAME python.install
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_install.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.install PROPERTIES
+    LABELS "python;install"
+    ENVIRONMENT "TRON_CMAKE_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()

@@ -28,3 +28,5 @@ def test_python_md_examples_run(capsys):
     out = capsys.readouterr().out
     assert "tron.Result" in out
     assert "stage.Q" in out and "max_iteration" in out
+    assert "forces below 1e-8:" in out and "DDP inner iterations" in out  # the symbolic examples
+    assert "neither a state" in out
