@@ -42,13 +42,28 @@ class Constraint:
 
 
 def polynomial_degree(expr, z):
-    """The total degree of expr as a polynomial in z, or None when it is not one."""
-    if not (expr.free_symbols & set(z)):
-        return 0
-    try:
-        return sp.Poly(expr, *z).total_degree()
-    except sp.PolynomialError:
-        return None
+    """The total degree of expr as a polynomial in the symbols z (other symbols and functions
+    of them are coefficients), or None when it is not one. A walk of the expression tree: far
+    cheaper than sympy.Poly, which matters for loading cached models quickly."""
+    variables = set(z)
+
+    def degree(e):
+        if not (e.free_symbols & variables):
+            return 0
+        if e in variables:
+            return 1
+        if e.is_Add:
+            parts = [degree(a) for a in e.args]
+            return None if None in parts else max(parts)
+        if e.is_Mul:
+            parts = [degree(a) for a in e.args]
+            return None if None in parts else sum(parts)
+        if e.is_Pow and e.exp.is_Integer and e.exp >= 0:
+            base = degree(e.base)
+            return None if base is None else base * int(e.exp)
+        return None  # a function of z, a negative or symbolic power, a Piecewise ...
+
+    return degree(expr)
 
 
 class Block:
