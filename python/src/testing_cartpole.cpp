@@ -3,7 +3,7 @@
 // tron._testing's C++ cart-pole, the reference the tests compare tron.symbolic's generated code
 // with: continuous dynamics as an autodiff functor, integrated by ocp::Discretization (Euler,
 // RK3, RK4), with Jacobians by forward mode and weighted second derivatives of the step by
-// forward over forward (what DDP adds). State (cart position, pole angle from hanging down,
+// forward over forward (what DDP adds). Also the needle task with autodiff Jacobians. State (cart position, pole angle from hanging down,
 // their rates), control the force on the cart:
 //   xdd = (f + mp s (l thd^2 + g c)) / (mc + mp s^2),
 //   thdd = (-f c - mp l thd^2 c s - (mc + mp) g s) / (l (mc + mp s^2)),  s = sin th, c = cos th.
@@ -17,6 +17,8 @@
 #include "tron/ocp/integrators.hpp"
 #include "tron/ocp/max_terms.hpp"
 #include "tron/ocp/quadratic_cost.hpp"
+
+#include "experiments/needle.hpp"
 
 namespace tron::python {
 
@@ -92,6 +94,17 @@ void bind_testing_cartpole(py::module_& t) {
        py::arg("goal"), py::arg("q"), py::arg("r"), py::arg("l1"),
        "The C++ cart-pole swing-up: autodiff dynamics, stage r f^2 + l1 |f|, terminal "
        "sum_i q_i (x_i - goal_i)^2.");
+  t.def("needle_autodiff", [](int horizon) {
+         experiments::NeedleTask task;
+         task.horizon = horizon;
+         task.analytic_jacobians = false;  // the step's Jacobians by automatic differentiation
+         auto holder = make_problem_holder(task.problem(), "needle_autodiff");
+         holder->u0 = task.initial_controls();
+         holder->solver_options["tron"] = options_dict(task.tron_options());
+         return holder;
+       }, py::arg("horizon") = 100,
+       "The needle task with its step differentiated by C++ autodiff (NeedleTask::analytic_jacobians "
+       "false) and the task's TRON settings: the reference of python/bench_symbolic.py.");
 }
 
 }  // namespace tron::python

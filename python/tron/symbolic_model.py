@@ -41,29 +41,79 @@ class Constraint:
         return f"tron.symbolic.{kind}({self.exprs}, first_step={self.first_step})"
 
 
+def _scan(expr):
+    """(free symbols, has a non-finite number, has an undefined function or an unevaluated
+    derivative or integral) of expr, in one walk of its graph (each shared node once)."""
+    seen, symbols = set(), set()
+    nonfinite = undefined = False
+    stack = [expr]
+    while stack:
+        e = stack.pop()
+        if e in seen:
+            continue
+        seen.add(e)
+        if e.is_Symbol:
+            symbols.add(e)
+        elif e.is_Number:
+            nonfinite = nonfinite or e in (sp.nan, sp.oo, -sp.oo, sp.zoo) or \
+                (e.is_Float and not math.isfinite(float(e)))
+        elif e in (sp.zoo, sp.oo, -sp.oo, sp.nan):
+            nonfinite = True
+        elif isinstance(e, (sp.core.function.AppliedUndef, sp.Derivative, sp.Integral)):
+            undefined = True
+        stack.extend(a for a in e.args if isinstance(a, sp.Basic))
+    return symbols, nonfinite, undefined
+
+
 def polynomial_degree(expr, z):
     """The total degree of expr as a polynomial in the symbols z (other symbols and functions
-    of them are coefficients), or None when it is not one. A walk of the expression tree: far
-    cheaper than sympy.Poly, which matters for loading cached models quickly."""
+    of them are coefficients), or None when it is not one. A walk of the expression's graph,
+    each shared subexpression once: far cheaper than sympy.Poly, which matters for loading
+    cached models quickly."""
     variables = set(z)
+    memo = {}
 
     def degree(e):
-        if not (e.free_symbols & variables):
-            return 0
-        if e in variables:
-            return 1
-        if e.is_Add:
+        if e in memo:
+            return memo[e]
+        if e.is_Symbol:
+            d = 1 if e in variables else 0
+        elif e.is_Number or not e.args:
+            d = 0
+        else:
             parts = [degree(a) for a in e.args]
-            return None if None in parts else max(parts)
-        if e.is_Mul:
-            parts = [degree(a) for a in e.args]
-            return None if None in parts else sum(parts)
-        if e.is_Pow and e.exp.is_Integer and e.exp >= 0:
-            base = degree(e.base)
-            return None if base is None else base * int(e.exp)
-        return None  # a function of z, a negative or symbolic power, a Piecewise ...
+            if e.is_Add:
+                d = None if None in parts else max(parts)
+            elif e.is_Mul:
+                d = None if None in parts else sum(parts)
+            elif e.is_Pow and e.exp.is_Integer and e.exp >= 0:
+                d = None if parts[0] is None else parts[0] * int(e.exp)
+            else:  # a function, a non-integer power, a Piecewise: polynomial only if constant
+                d = 0 if all(p == 0 for p in parts) else None
+        memo[e] = d
+        return d
 
     return degree(expr)
+
+
+def structural_digest(exprs):
+    """SHA-256 of a list of expressions' trees (node types, atoms by srepr), each shared
+    subexpression hashed once: the same expressions give the same digest in every process
+    (unlike hash()), in time linear in the expression graph (srepr of the whole tree can take
+    seconds on a large model)."""
+    memo = {}
+
+    def digest(e):
+        if e in memo:
+            return memo[e]
+        if not e.args:
+            text = sp.srepr(e)
+        else:
+            text = type(e).__name__ + "(" + ",".join(digest(a) for a in e.args) + ")"
+        memo[e] = hashlib.sha256(text.encode()).hexdigest()[:32]
+        return memo[e]
+
+    return hashlib.sha256(",".join(digest(sp.sympify(e)) for e in exprs).encode()).hexdigest()
 
 
 class Block:
@@ -216,12 +266,12 @@ class ModelSpec:
         if not isinstance(expr, sp.Expr) or isinstance(expr, sp.MatrixBase) or \
                 getattr(expr, "shape", ()) != ():
             raise ValueError(f"{what}: expected a scalar expression, got {expr!r}")
-        if expr.has(sp.nan, sp.oo, -sp.oo, sp.zoo) or any(
-                not math.isfinite(float(f)) for f in expr.atoms(sp.Float)):
+        symbols, nonfinite, undefined = _scan(expr)
+        if nonfinite:
             raise ValueError(f"{what}: non-finite constant in {expr}")
-        if expr.atoms(sp.core.function.AppliedUndef) or expr.has(sp.Derivative, sp.Integral):
+        if undefined:
             raise ValueError(f"{what}: undefined function or unevaluated operation in {expr}")
-        for symbol in sorted(expr.free_symbols, key=str):
+        for symbol in sorted(symbols, key=str):
             if symbol not in self.names:
                 raise ValueError(f"{what}: symbol '{symbol}' in {expr} is neither a state, a "
                                  "control nor a parameter (nor the time symbol)")
@@ -288,7 +338,7 @@ class ModelSpec:
                  "time " + sp.srepr(self.time), extra]
         for block in self.blocks:
             parts.append(f"block {block.name} cost={block.is_cost} hessian="
-                         f"{block.has_hessian} " + sp.srepr(block.exprs))
+                         f"{block.has_hessian} " + structural_digest(block.exprs))
         return "\n".join(parts)
 
     def spec_hash(self, extra):
