@@ -101,10 +101,17 @@ def corrupted_copy(source_dir, target_dir, damage):
     return so
 
 
+@pytest.fixture(scope="module")
+def good(tmp_path_factory):
+    """A directory holding the valid cache entry of model() (compiled once for the module)."""
+    directory = tmp_path_factory.mktemp("good")
+    model().compile(cache_dir=directory)
+    return directory
+
+
 @pytest.mark.parametrize("damage", ["garbage", "truncated", "flipped byte", "no digest"])
-def test_a_corrupt_entry_is_rebuilt_never_loaded(tmp_path, damage):
-    model().compile(cache_dir=tmp_path / "good")
-    good_bytes = entry(tmp_path / "good").read_bytes()
+def test_a_corrupt_entry_is_rebuilt_never_loaded(tmp_path, good, damage):
+    good_bytes = entry(good).read_bytes()
 
     def spoil(so):
         data = so.read_bytes()
@@ -116,7 +123,7 @@ def test_a_corrupt_entry_is_rebuilt_never_loaded(tmp_path, damage):
             so.write_bytes(data[:2000] + bytes([data[2000] ^ 0xFF]) + data[2001:])
         else:
             so.with_suffix(".sha256").unlink()
-    so = corrupted_copy(tmp_path / "good", tmp_path / "bad", spoil)
+    so = corrupted_copy(good, tmp_path / "bad", spoil)
     before = symbolic.cache_info()
     problem = model().problem(20, [0.0, 0.0], {"goal": 1.0}, cache_dir=tmp_path / "bad")
     c = counts(before)
@@ -126,12 +133,11 @@ def test_a_corrupt_entry_is_rebuilt_never_loaded(tmp_path, damage):
     assert tron.solve(problem).usable
 
 
-def test_a_foreign_library_is_rebuilt(tmp_path):
+def test_a_foreign_library_is_rebuilt(tmp_path, good):
     """A valid library of another model under this model's name (its digest matching) is
     refused by its key."""
-    model().compile(cache_dir=tmp_path / "mine")
     model(gain=3.0).compile(cache_dir=tmp_path / "other")
-    mine, other = entry(tmp_path / "mine"), entry(tmp_path / "other")
+    mine, other = entry(good), entry(tmp_path / "other")
     target = tmp_path / "swapped"
     target.mkdir()
     shutil.copy(other, target / mine.name)
