@@ -31,6 +31,14 @@ endforeach()
 add_custom_target(tron_python_files ALL DEPENDS ${copied})
 add_dependencies(tron_python tron_python_files)
 
+# `cmake --install` of the package, when TRON_PYTHON_INSTALL_DIR names a site-packages
+# directory (pip install . is the usual way: pyproject.toml).
+set(TRON_PYTHON_INSTALL_DIR "" CACHE PATH "Where cmake --install puts the package tron (empty: not installed)")
+if(TRON_PYTHON_INSTALL_DIR)
+  install(TARGETS tron_python LIBRARY DESTINATION ${TRON_PYTHON_INSTALL_DIR}/tron)
+  install(FILES ${TRON_PYTHON_FILES} DESTINATION ${TRON_PYTHON_INSTALL_DIR}/tron)
+endif()
+
 # The pytest suite, run by ctest (and so by `make test`). pytest's exit code 5 (no tests
 # collected) is non-zero and so counts as a failure, as it should.
 if(TRON_BUILD_TESTS)

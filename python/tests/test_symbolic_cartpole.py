@@ -69,3 +69,13 @@ def test_ddp_reaches_the_same_optimum(problems):
     assert np.max(np.abs(ddp.u - gauss_newton.u)) <= 1e-6
     with pytest.raises(ValueError, match="second"):
         tron.solve(cpp, inner={"second_order_dynamics": True})
+
+
+def test_symbolic_solves_release_the_gil(problems):
+    """No Python runs in a compiled model: the solving thread never holds the GIL (the probe of
+    tron._testing.gil_counts, in the solvers' iteration callback)."""
+    symbolic, _ = problems
+    _tron._testing.gil_counts(reset=True)
+    tron.solve(symbolic, max_iterations=5)
+    held, released = _tron._testing.gil_counts()
+    assert held == 0 and released >= 5
