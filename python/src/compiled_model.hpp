@@ -13,6 +13,12 @@
 //   void B_vj(..., double* out, double* jac);         // and jac (r x nz, row-major)
 //   void B_h(..., const double* w, double* hess);     // hess (nz x nz) = sum_k w_k hess out_k
 //   void B_vjh(..., double* out, double* jac, double* hess);   // costs: all three, w = 1
+// the discrete dynamics (python/tron/symbolic_integrator.inc, dt passed as h)
+//   void dynamics_step(t, x, u, p, pt, double h, double* x_next);
+//   void dynamics_linearize(..., double h, double* x_next, double* fx, long ldfx, double* fu,
+//                           long ldfu);                       // column-major with strides
+//   void dynamics_add_second_order(..., double h, const double* w, double* qxx, long, double* qux,
+//                                  long, double* quu, long);  // adds sum_i w_i hess x_next,i
 // plus `int tron_symbolic_abi(void)` and `const char* tron_symbolic_key(void)` (the cache key
 // the library was built for, checked at load).
 #pragma once
