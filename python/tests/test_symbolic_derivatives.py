@@ -164,3 +164,23 @@ def test_l1_terms_are_recognised_for_admm():
 def tron_solve(problem, **options):
     import tron
     return tron.solve(problem, **options)
+
+
+def test_linear_quadratic_models_are_certified_like_linear_problems():
+    """Linear dynamics, convex quadratic costs and affine pieces are reported as such: TRON
+    certifies the optimum as it does for the same tron.LinearProblem, at the same objective."""
+    import tron
+    p, v, a = sp.symbols("p v a")
+    dt = 0.1
+    model = symbolic.Model([p, v], [a], dynamics=[p + dt * v + 0.5 * dt**2 * a, v + dt * a],
+                           stage_cost=p**2 + v**2 + 0.1 * a**2, stage_max_terms=[[0.5 * a, -0.5 * a]],
+                           terminal_cost=10 * (p**2 + v**2), name="certified")
+    symbolic_result = tron.solve(model.problem(40, [1.0, 0.0]))
+    A = np.array([[1.0, dt], [0.0, 1.0]])
+    B = np.array([[0.5 * dt**2], [dt]])
+    linear = tron.LinearProblem(A, B, [1.0, 0.0], 40, Q=np.eye(2), R=[[0.1]], l1_u=[0.5],
+                                terminal={"Q": 10 * np.eye(2)})
+    reference = tron.solve(linear)
+    assert symbolic_result.status == reference.status == "converged"
+    assert np.isfinite(symbolic_result.gap) and symbolic_result.gap <= 1e-6
+    assert abs(symbolic_result.objective - reference.objective) <= 1e-8 * reference.objective
