@@ -7,6 +7,7 @@
 
 #include "arrays.hpp"
 #include "holders.hpp"
+#include "pickling.hpp"
 
 namespace tron::python {
 
@@ -58,7 +59,35 @@ with Problem.add_stage_constraint / add_terminal_constraint.)doc")
              c.constraint->values(t, xv, uv, out);
              return vector_to_numpy(out);
            }, py::arg("t"), py::arg("x"), py::arg("u"),
-           "The rows c(t, x, u) (u of shape (0,) at the terminal step).");
+           "The rows c(t, x, u) (u of shape (0,) at the terminal step).")
+      .def("jacobians", [](const ConstraintHolder& c, int t, py::handle x, py::handle u) {
+             const Eigen::VectorXd xv = to_vector(x, "x", kAnySize);
+             const Eigen::VectorXd uv = to_vector(u, "u", kAnySize);
+             const std::string reason = c.constraint->validate(static_cast<int>(xv.size()),
+                                                               static_cast<int>(uv.size()));
+             if (!reason.empty()) throw py::value_error(reason);
+             const int p = c.constraint->dim();
+             Eigen::VectorXd out(p);
+             Eigen::MatrixXd cx(p, xv.size()), cu(p, uv.size());
+             c.constraint->jacobians(t, xv, uv, out, cx, cu);
+             return py::make_tuple(vector_to_numpy(out), matrix_to_numpy(cx), matrix_to_numpy(cu));
+           }, py::arg("t"), py::arg("x"), py::arg("u"), "(c (p,), cx (p, n), cu (p, m)) as the solvers see them.")
+      .def("weighted_hessians", [](const ConstraintHolder& c, int t, py::handle x, py::handle u, py::handle w) {
+             const Eigen::VectorXd xv = to_vector(x, "x", kAnySize);
+             const Eigen::VectorXd uv = to_vector(u, "u", kAnySize);
+             const Eigen::VectorXd wv = to_vector(w, "w", c.constraint->dim());
+             const std::string reason = c.constraint->validate(static_cast<int>(xv.size()),
+                                                               static_cast<int>(uv.size()));
+             if (!reason.empty()) throw py::value_error(reason);
+             const Eigen::Index n = xv.size(), nu = uv.size();
+             Eigen::MatrixXd lxx = Eigen::MatrixXd::Zero(n, n), lux = Eigen::MatrixXd::Zero(nu, n),
+                             luu = Eigen::MatrixXd::Zero(nu, nu);
+             c.constraint->add_weighted_hessians(t, xv, uv, wv, lxx, lux, luu);
+             return py::make_tuple(matrix_to_numpy(lxx), matrix_to_numpy(lux), matrix_to_numpy(luu));
+           }, py::arg("t"), py::arg("x"), py::arg("u"), py::arg("w"),
+           "(lxx, lux, luu) = sum_r w_r hess c_r as the solvers see them.")
+      .def(py::pickle([](const ConstraintHolder& c) { return constraint_state(c); },
+                      [](const py::dict& state) { return constraint_from_state(state); }));
 
   m.def("LinearConstraint", [](py::handle cx, py::handle cu, py::handle d, bool equality) {
           return hold(std::make_unique<ocp::LinearConstraint>(
@@ -68,6 +97,33 @@ with Problem.add_stage_constraint / add_terminal_constraint.)doc")
 Rows cx x + cu u <= d (or = d with equality=True): cx (p, <= n) and cu (p, <= m) (missing
 columns are zero; None: no dependence), d (p,). Wrong shapes or non-finite entries raise
 ValueError naming the argument.)doc");
+  m.def("exact_penalty", [](const ConstraintHolder& c, int row, double weight, int first_step) {
+          auto holder = std::make_shared<MaxTermHolder>();
+          try {
+            holder->term = ocp::exact_penalty(*c.constraint, row, weight, first_step);
+          } catch (const std::invalid_argument& e) {
+            throw py::value_error(e.what());
+          }
+          return holder;
+        }, py::arg("constraint"), py::arg("row"), py::arg("weight"), py::arg("first_step") = 0, R"doc(
+The exact penalty of one row of a constraint as a max-term: weight * max(0, c_row) for an
+inequality, weight * |h_row| for an equality, zero before first_step (the C++
+ocp::exact_penalty). With a weight above the row's multiplier the minimisers satisfy the
+constraint exactly; TRON smooths the term like any other. ValueError for a bad row or weight.)doc");
+  m.def("exact_penalties", [](const ConstraintHolder& c, double weight, int first_step) {
+          std::vector<std::shared_ptr<MaxTermHolder>> terms;
+          for (int row = 0; row < c.constraint->dim(); ++row) {
+            auto holder = std::make_shared<MaxTermHolder>();
+            try {
+              holder->term = ocp::exact_penalty(*c.constraint, row, weight, first_step);
+            } catch (const std::invalid_argument& e) {
+              throw py::value_error(e.what());
+            }
+            terms.push_back(std::move(holder));
+          }
+          return terms;
+        }, py::arg("constraint"), py::arg("weight"), py::arg("first_step") = 0,
+        "exact_penalty of every row of the constraint, a list of max-terms.");
   m.def("state_bounds", [](py::handle x_min, py::handle x_max) {
           return hold(ocp::state_bounds(to_vector(x_min, "x_min", kAnySize, false),
                                         to_vector(x_max, "x_max", kAnySize, false)));
