@@ -211,7 +211,7 @@ void add_callback(OptionTable<O>& table, const char* name, const TableContext& c
 #define TRON_PYTHON_FIELD_Fixed(type, name)
 #define TRON_PYTHON_FIELD(kind, type, name) TRON_PYTHON_FIELD_##kind(type, name)
 
-OptionTable<core::ScheduleOptions> schedule_table(const TableContext& context) {
+OptionTable<core::ScheduleOptions> schedule_table([[maybe_unused]] const TableContext& context) {
   using O = core::ScheduleOptions;
   OptionTable<O> table;
   TRON_PYTHON_SCHEDULE_OPTIONS(TRON_PYTHON_FIELD)
